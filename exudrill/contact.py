@@ -691,35 +691,83 @@ class WallContact:
         if not isinstance(geometry, StringGeometry):
             raise ModelError("geometry must be a StringGeometry")
         nn = geometry.node_count
+        self._configure(
+            axis=axis if axis is not None else BoreholeAxis.from_geometry(geometry),
+            md=geometry.node_md, position=geometry.node_position,
+            tangent=geometry.node_tangent,
+            contact_radius=(node_contact_radius(geometry) if contact_radius is None else
+                            _per_node(contact_radius, nn, "contact_radius")),
+            mu_axial=(node_friction_factors(geometry.friction_axial, geometry.element_length)
+                      if mu_axial is None else _per_node(mu_axial, nn, "mu_axial")),
+            mu_rotational=(node_friction_factors(geometry.friction_rotational,
+                                                 geometry.element_length)
+                           if mu_rotational is None
+                           else _per_node(mu_rotational, nn, "mu_rotational")),
+            wall=wall if wall is not None else default_wall(geometry),
+            friction_law=friction_law, axial_friction_moment=axial_friction_moment,
+            lateral_friction=lateral_friction, friction_torque=friction_torque, label="node")
+
+    @classmethod
+    def at_points(cls, axis: BoreholeAxis, md, position, tangent, contact_radius, mu_axial,
+                  mu_rotational, wall: PenaltyWall, *, friction_law=None,
+                  axial_friction_moment: bool = True, lateral_friction: bool = True,
+                  friction_torque: bool = True, label: str = "contact point") -> WallContact:
+        """Contact of arbitrary string points (not the nodes), e.g. the pipe body between them.
+
+        Parameters
+        ----------
+        axis : BoreholeAxis
+        md, position, tangent : array_like, shapes (m,), (m, 3), (m, 3)
+            Reference md [m], position on the axis [m] and axis tangent of each point.
+        contact_radius, mu_axial, mu_rotational : array_like, shape (m,) or scalar
+            [m], [-], [-].
+        wall : PenaltyWall
+            With per-point stiffness and damping (or scalars).
+        label : str
+            What the points are, for error messages.
+        Other parameters as in the constructor.
+        """
+        md = np.asarray(md, dtype=float).reshape(-1)
+        count = md.size
+        self = cls.__new__(cls)
+        self._configure(axis=axis, md=md, position=position, tangent=tangent,
+                        contact_radius=_per_node(contact_radius, count, "contact_radius"),
+                        mu_axial=_per_node(mu_axial, count, "mu_axial"),
+                        mu_rotational=_per_node(mu_rotational, count, "mu_rotational"),
+                        wall=wall, friction_law=friction_law,
+                        axial_friction_moment=axial_friction_moment,
+                        lateral_friction=lateral_friction, friction_torque=friction_torque,
+                        label=label)
+        return self
+
+    def _configure(self, *, axis, md, position, tangent, contact_radius, mu_axial,
+                   mu_rotational, wall, friction_law, axial_friction_moment, lateral_friction,
+                   friction_torque, label):
+        self.reference_md = np.asarray(md, dtype=float).reshape(-1).copy()
+        nn = self.reference_md.size
         self.node_count = nn
         self.axial_friction_moment = bool(axial_friction_moment)
         self.lateral_friction = bool(lateral_friction)
         self.friction_torque = bool(friction_torque)
-        self.axis = axis if axis is not None else BoreholeAxis.from_geometry(geometry)
-        self.reference_md = np.asarray(geometry.node_md, dtype=float).copy()
-        self.reference_position = np.asarray(geometry.node_position, dtype=float).copy()
-        self.reference_tangent = np.asarray(geometry.node_tangent, dtype=float).copy()
-        self.contact_radius = (node_contact_radius(geometry) if contact_radius is None else
-                               _per_node(contact_radius, nn, "contact_radius"))
-        self.mu_axial = (node_friction_factors(geometry.friction_axial, geometry.element_length)
-                         if mu_axial is None else _per_node(mu_axial, nn, "mu_axial"))
-        self.mu_rotational = (node_friction_factors(geometry.friction_rotational,
-                                                    geometry.element_length)
-                              if mu_rotational is None
-                              else _per_node(mu_rotational, nn, "mu_rotational"))
+        self.axis = axis
+        self.reference_position = np.asarray(position, dtype=float).reshape(nn, 3).copy()
+        self.reference_tangent = np.asarray(tangent, dtype=float).reshape(nn, 3).copy()
+        self.contact_radius = np.asarray(contact_radius, dtype=float)
+        self.mu_axial = np.asarray(mu_axial, dtype=float)
+        self.mu_rotational = np.asarray(mu_rotational, dtype=float)
         if np.any(self.contact_radius <= 0.0):
             raise ConfigError("contact radii must be > 0 m", key="contact_radius")
         if np.any(self.mu_axial < 0.0) or np.any(self.mu_rotational < 0.0):
             raise ConfigError("friction factors must be >= 0", key="friction")
-        self.wall = wall if wall is not None else default_wall(geometry)
+        self.wall = wall
         self.friction_law = friction_law if friction_law is not None else EllipticFriction()
         clearance = self.clearance(self.reference_md)
         if np.any(clearance < 0.0):
             worst = int(np.argmin(clearance))
             raise ModelError(
-                f"node {worst} (md {self.reference_md[worst]:.2f} m) does not fit into the hole: "
-                f"contact radius {self.contact_radius[worst]:.4f} m exceeds the hole radius "
-                f"{self.axis.radius_at(self.reference_md[worst:worst + 1])[0]:.4f} m")
+                f"{label} {worst} (md {self.reference_md[worst]:.2f} m) does not fit into the "
+                f"hole: contact radius {self.contact_radius[worst]:.4f} m exceeds the hole "
+                f"radius {self.axis.radius_at(self.reference_md[worst:worst + 1])[0]:.4f} m")
 
     def _node_parameters(self, nodes):
         """Reference md, position, tangent, contact radius and friction factors per row.

@@ -9,7 +9,8 @@ than a cable would (Ho 1988; Mitchell & Samuel 2009, sec. "stiff-string models")
 
 Here the stiff string is the beam string of :mod:`exudrill.string.beam` in static equilibrium:
 geometrically exact beams from an unstressed straight reference (so the well curvature bends
-them), penalty contact with the wall at every node and the friction ellipse of
+them), penalty contact with the wall at every node and at the pipe body between the nodes
+(:mod:`exudrill.body_contact`) and the friction ellipse of
 :mod:`exudrill.friction`.  Statics has no velocities, so the friction *direction* comes from
 the prescribed slip of the operating mode, exactly as in the soft-string model (EXUDYN_NOTES,
 "Statics"): pick-up ``v_a < 0`` (moving up), slack-off and sliding ``v_a > 0``, rotating
@@ -64,6 +65,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .body_contact import PipeBodyContact, scatter_pairs
 from .contact import PenaltyWall, WallContact, default_wall
 from .errors import ConfigError, SolverError
 from .friction import node_friction_factors
@@ -98,9 +100,10 @@ class StiffStringResult:
         Element axial force [N] (mid-point, effective tension), torque [N m] (integrated
         from the bit, module docstring), bending moment magnitude [N m] (mid-point).
     side_force : numpy.ndarray
-        Wall normal force per node [N].
+        Wall normal force at the node contacts (tool joints) [N].
     side_force_per_length : numpy.ndarray
-        Per node, over its tributary length [N/m].
+        Wall load per length of string at the nodes: the node force plus half the pipe-body
+        forces of the adjacent elements, over the tributary length [N/m].
     profiles : BeamProfiles
         All beam profiles (lateral displacement, contact state ...).
     wob, tob : float
@@ -128,9 +131,14 @@ class StiffStringResult:
     iterations: int = 0
 
     @property
+    def body_side_force(self) -> np.ndarray:
+        """Wall normal force of the pipe body at the element mid-points [N]."""
+        return self.profiles.body_side_force
+
+    @property
     def total_side_force(self) -> float:
-        """Sum of the node wall forces [N]."""
-        return float(np.sum(self.side_force))
+        """Sum of all wall forces, node and pipe-body contacts [N]."""
+        return self.profiles.total_side_force
 
 
 def _slip(mode, friction_law, contact_radius, trip_speed, rotary_speed):
@@ -167,7 +175,8 @@ def low_side_offset(geometry: StringGeometry, contact: WallContact,
 def stiff_string_model(geometry: StringGeometry, *, mud_density_outside: float = 0.0,
                        mud_density_inside: float | None = None, friction=None,
                        wall: PenaltyWall | None = None, friction_law=None,
-                       gravity: float = GRAVITY, wall_climb: bool = False) -> BeamStringModel:
+                       gravity: float = GRAVITY, wall_climb: bool = False,
+                       body_contact: bool = False, contact_radius=None) -> BeamStringModel:
     """The beam string set up for static torque and drag (top fully held, no dynamics).
 
     Parameters
@@ -186,6 +195,13 @@ def stiff_string_model(geometry: StringGeometry, *, mud_density_outside: float =
         [m/s^2].
     wall_climb : bool
         Apply the circumferential friction force on the nodes (module docstring).
+    body_contact : bool
+        Contact of the pipe body at the element mid-points as well as at the nodes
+        (:mod:`exudrill.body_contact`, default penalty law :func:`body_wall`).
+    contact_radius : array_like, optional
+        Radius touching the wall per node [m] (e.g. tool joints at some nodes of a fine mesh,
+        the body elsewhere); default half the largest contact diameter of the adjacent
+        elements.
     """
     if not isinstance(geometry, StringGeometry):
         raise ConfigError(f"expected a StringGeometry, got {type(geometry).__name__}",
@@ -200,11 +216,15 @@ def stiff_string_model(geometry: StringGeometry, *, mud_density_outside: float =
                           friction_law=friction_law,
                           mu_axial=node_friction_factors(mu_axial, h),
                           mu_rotational=node_friction_factors(mu_rotational, h),
-                          axial_friction_moment=False, friction_torque=False,
+                          contact_radius=contact_radius, axial_friction_moment=False,
+                          friction_torque=False,
                           lateral_friction=bool(wall_climb))
+    body = (PipeBodyContact(geometry, contact, mu_axial=mu_axial, mu_rotational=mu_rotational)
+            if body_contact else False)
     fluid = FluidField(geometry.node_count, mud_density_outside,
                        mud_density_outside if mud_density_inside is None else mud_density_inside)
-    return BeamStringModel(geometry, contact=contact, friction=True, top_axial="fixed",
+    return BeamStringModel(geometry, contact=contact, body_contact=body, friction=True,
+                           top_axial="fixed",
                            top_rotation="fixed", fluid=fluid, gravity=gravity,
                            initial_offset=low_side_offset(geometry, contact),
                            damping=BeamDamping(axial_ratio=0.0, torsional_ratio=0.0,
@@ -215,7 +235,8 @@ def stiff_string(geometry: StringGeometry, mode: str, *, mud_density_outside: fl
                  mud_density_inside: float | None = None, wob: float = 0.0, tob: float = 0.0,
                  friction=None, trip_speed: float = 0.15, rotary_speed: float = 2.0 * np.pi,
                  wall: PenaltyWall | None = None, friction_law=None, gravity: float = GRAVITY,
-                 wall_climb: bool = False, pseudo_time: float = 1.0e4, steps: int = 20,
+                 wall_climb: bool = False, body_contact: bool = False, contact_radius=None,
+                 pseudo_time: float = 1.0e4, steps: int = 20,
                  tolerance: float = 1e-4, max_iterations: int = 30) -> StiffStringResult:
     """Stiff-string torque and drag of one operating mode.
 
@@ -239,6 +260,10 @@ def stiff_string(geometry: StringGeometry, mode: str, *, mud_density_outside: fl
         [m/s^2].
     wall_climb : bool
         Let the circumferential friction push a rotating pipe up the wall (slower).
+    body_contact : bool
+        Pipe-body contact between the nodes (:mod:`exudrill.body_contact`).
+    contact_radius : array_like, optional
+        Radius touching the wall per node [m] (see :func:`stiff_string_model`).
     pseudo_time, steps :
         Quasi-static integration (:func:`exudrill.string.beam.solve_static`).
     tolerance, max_iterations :
@@ -271,7 +296,8 @@ def stiff_string(geometry: StringGeometry, mode: str, *, mud_density_outside: fl
     model = stiff_string_model(geometry, mud_density_outside=mud_density_outside,
                                mud_density_inside=mud_density_inside, friction=friction,
                                wall=wall, friction_law=friction_law, gravity=gravity,
-                               wall_climb=wall_climb)
+                               wall_climb=wall_climb, body_contact=body_contact,
+                               contact_radius=contact_radius)
     model.static_slip = _slip(mode, model.contact.friction_law, model.contact.contact_radius,
                               trip_speed, rotary_speed)
     model.bit_force = float(wob)
@@ -282,12 +308,9 @@ def stiff_string(geometry: StringGeometry, mode: str, *, mud_density_outside: fl
     elapsed = time.perf_counter() - start
     force, _ = system.joint_reaction(0)
     profiles = system.profiles()
-    # torsion decoupled: torque from the bit up, T_e = TOB - sum_(j > e) r_j f_t,j
-    friction_torque = -model.contact.contact_radius * profiles.friction_tangential
-    below = np.cumsum(friction_torque[::-1])[::-1]
-    torque = float(tob) + below[1:]
+    torque, surface_torque = integrated_torque(model, profiles, tob)
     return StiffStringResult(
-        mode=mode, hook_load=float(force[0]), surface_torque=float(tob) + float(below[0]),
+        mode=mode, hook_load=float(force[0]), surface_torque=surface_torque,
         node_md=profiles.node_md, element_md=profiles.element_md, tension=profiles.tension,
         torque=torque, bending_moment=profiles.bending_moment,
         side_force=profiles.side_force, side_force_per_length=profiles.side_force_per_length,
@@ -295,21 +318,62 @@ def stiff_string(geometry: StringGeometry, mode: str, *, mud_density_outside: fl
         iterations=iterations)
 
 
-def friction_loads(model: BeamStringModel, q) -> np.ndarray:
-    """Wall friction forces on the nodes for coordinates ``q`` and the model's static slip.
+def integrated_torque(model: BeamStringModel, profiles, tob: float):
+    """Torque from the bit up, from the circumferential friction of the node and pipe-body
+    contacts (torsion decoupled, module docstring).
+
+    ``T_e = TOB - sum_(nodes j > e) r_j f_t,j - sum_(elements k > e) r_k f_t,k - r_e f_t,e / 2``
+    (the mid-span contact of element ``e`` sits where its torque is reported).
 
     Returns
     -------
-    numpy.ndarray, shape (n+1, 3)
-        Global friction forces [N] (axial, and circumferential with ``wall_climb``).
+    torque : numpy.ndarray, shape (n,)
+        Element torque [N m].
+    surface_torque : float
+        [N m].
+    """
+    node_torque = -model.contact.contact_radius * profiles.friction_tangential
+    below = np.cumsum(node_torque[::-1])[::-1]
+    torque = float(tob) + below[1:]
+    surface = float(tob) + float(below[0])
+    if model.body_contact is not None:
+        body_torque = -model.body_contact.body_radius * profiles.body_friction_tangential
+        body_below = np.cumsum(body_torque[::-1])[::-1]
+        torque = torque + body_below - 0.5 * body_torque
+        surface += float(body_below[0])
+    return torque, surface
+
+
+def friction_loads(model: BeamStringModel, q) -> np.ndarray:
+    """Wall friction loads on the nodes for coordinates ``q`` and the model's static slip.
+
+    The friction of the pipe-body contacts goes to the nodes by eq. (2) of
+    :mod:`exudrill.body_contact`.
+
+    Returns
+    -------
+    numpy.ndarray, shape (n+1, 6)
+        Global friction forces [N] (axial, and circumferential with ``wall_climb``) and
+        moments [N m].
     """
     x, rotation = model.configuration(q)
     zero = np.zeros_like(x)
     slip = model.static_slip
-    state = model.contact.evaluate(x, zero, zero, friction=True,
-                                   prescribed_axial_velocity=slip[0],
-                                   prescribed_rotation_rate=slip[1])
-    return state.force + state.normal_force[:, None] * state.normal
+    kwargs = dict(friction=True, prescribed_axial_velocity=slip[0],
+                  prescribed_rotation_rate=slip[1])
+    state = model.contact.evaluate(x, zero, zero, **kwargs)
+    loads = np.zeros((x.shape[0], 6))
+    loads[:, :3] = state.force + state.normal_force[:, None] * state.normal
+    loads[:, 3:] = state.moment
+    if model.body_contact is not None:
+        result, _ = model.body_contact.evaluate(x, zero, rotation[:, :, 0], zero, **kwargs)
+        body = result.state
+        friction = body.force + body.normal_force[:, None] * body.normal
+        load_i, load_j = model.body_contact.node_loads(friction, body.moment,
+                                                       rotation[:-1, :, 0],
+                                                       rotation[1:, :, 0], result.lever)
+        loads += scatter_pairs(load_i, load_j)
+    return loads
 
 
 def _solve_with_frozen_friction(system, pseudo_time, steps, tolerance, max_iterations):
@@ -319,10 +383,11 @@ def _solve_with_frozen_friction(system, pseudo_time, steps, tolerance, max_itera
     """
     model = system.model
     base = model.point_loads.copy()
+    base_moments = model.point_moments.copy()
     model.friction = False
     try:
         solve_static(system, pseudo_time=pseudo_time, steps=steps)
-        previous = np.zeros_like(base)
+        previous = np.zeros((base.shape[0], 6))
         for iteration in range(1, max_iterations + 1):
             q, _ = system.coordinates()
             loads = friction_loads(model, q)
@@ -330,11 +395,13 @@ def _solve_with_frozen_friction(system, pseudo_time, steps, tolerance, max_itera
             scale = float(np.max(np.abs(loads)))
             if iteration > 1 and change <= tolerance * max(scale, 1.0):
                 return iteration - 1
-            model.point_loads[:] = base + loads
+            model.point_loads[:] = base + loads[:, :3]
+            model.point_moments[:] = base_moments + loads[:, 3:]
             solve_static(system, pseudo_time=pseudo_time, steps=max(4, steps // 2), ramp=False)
             previous = loads
     finally:
         model.point_loads[:] = base
+        model.point_moments[:] = base_moments
         model.friction = True
     raise SolverError(f"the friction forces did not settle in {max_iterations} updates "
                       f"(last change {change:.3g} N of {scale:.3g} N)")

@@ -111,6 +111,7 @@ from exudyn.itemInterface import (
 )
 
 from ..bit import BottomContact, DepthOfCutLaw
+from ..body_contact import BodyContactResult, PipeBodyContact, scatter_pairs
 from ..contact import (
     ContactState,
     WallContact,
@@ -128,6 +129,7 @@ from ..errors import ConfigError, ModelError, SolverError
 from ..surface import Drawworks, TopDrive
 from .geometry import StringGeometry
 from .lumped import DriveState, FluidField
+from .section_damping import SectionDamping
 
 GRAVITY = 9.80665  # m/s^2
 _E_Z = np.array([0.0, 0.0, 1.0])  # down in north-east-down
@@ -140,6 +142,8 @@ REFERENCES = ("straight", "curved")
 #: velocities [m/s], angular velocities [rad/s].
 _EPS_Q = (1e-8, 1e-8)
 _EPS_QT = (1e-6, 1e-6)
+#: Elements whose pipe body is closer to the wall than this are differentiated [m].
+_ACTIVE_GAP = 1.0e-6
 
 
 # ------------------------------------------------------------------------------ inputs
@@ -355,6 +359,16 @@ class BeamStringModel:
     contact : WallContact, optional
         Contact and friction setup (penalty law, friction law and factors, contact radii);
         default ``WallContact(geometry)``.
+    body_contact : bool or PipeBodyContact
+        Wall contact of the pipe body at the middle of every element
+        (:class:`exudrill.body_contact.PipeBodyContact`); True builds the default one on
+        ``contact`` (only with wall contact), False leaves the pipe body out.
+    section_damping : bool
+        Apply the structural damping of ``damping`` as strain-rate loads
+        (:mod:`exudrill.string.section_damping`; Exudyn's beam ignores the section damping
+        matrix).  Off by default: the static start does not hold its steady loads (a start
+        transient, docs/beam_string.md sec. 1); False leaves only the fluid and the
+        integrator's damping.
     friction : bool
         Wall friction on (with ``contact.friction_law``).
     top_axial : {"block", "fixed", "free"}
@@ -402,7 +416,8 @@ class BeamStringModel:
     """
 
     def __init__(self, geometry: StringGeometry, *, wall_contact: bool = True,
-                 contact: WallContact | None = None, friction: bool = True,
+                 contact: WallContact | None = None, body_contact=False,
+                 section_damping: bool = False, friction: bool = True,
                  top_axial: str = "block", top_rotation: str = "speed",
                  top_drive: TopDrive | None = None, drawworks: Drawworks | None = None,
                  top_torque=0.0, supports=None, bit_law=None,
@@ -465,6 +480,9 @@ class BeamStringModel:
             except ValueError:
                 raise ConfigError(f"point_loads must have shape ({nn}, 3)",
                                   key="point_loads") from None
+        #: Extra constant moments on the nodes, global components [N m] (ramped like
+        #: ``point_loads``; the stiff-string solve freezes friction moments here).
+        self.point_moments = np.zeros((nn, 3))
         #: Generalized loads that hold the initial configuration in equilibrium, released as
         #: the other loads ramp in (set by :func:`solve_static`), shape (n+1, 6).
         self.holding_loads = np.zeros((nn, 6))
@@ -496,6 +514,22 @@ class BeamStringModel:
             self.element_length = np.linalg.norm(np.diff(self.position0, axis=0), axis=1)
             self.reference_rotation = rotation_vectors(self.frames)
         self.initial_rotation = rotation_vectors(self.frames)
+        if isinstance(body_contact, PipeBodyContact):
+            if self.contact is None:
+                raise ConfigError("body_contact needs wall contact", key="body_contact")
+        elif body_contact is None or isinstance(body_contact, (bool, np.bool_)):
+            body_contact = (PipeBodyContact(g, self.contact, element_length=self.element_length)
+                            if body_contact and self.contact is not None else None)
+        else:
+            raise ConfigError(f"body_contact must be true, false or a PipeBodyContact, got "
+                              f"{body_contact!r}", key="body_contact")
+        self.body_contact = body_contact
+        self.section_damping = (
+            SectionDamping(self.element_length, self.beta[None, :] * self.stiffness)
+            if section_damping and np.any(self.beta > 0.0) else None)
+        #: Per-node loads of the element-coupled terms at the last full force evaluation
+        #: (kept so that the Jacobian's differences can reuse that evaluation), or None.
+        self.last_coupled_loads = None
         area_outside = np.asarray(g.internal_area + g.linear_mass / g.material_density)
         self._mass_nodes = _lump(g.linear_mass * g.element_length)
         self._area_inside_nodes = _lump(g.internal_area * g.element_length)
@@ -578,6 +612,70 @@ class BeamStringModel:
             x, qt[:, :3], omega, friction=self.friction,
             prescribed_axial_velocity=None if slip is None else slip[0],
             prescribed_rotation_rate=None if slip is None else slip[1])
+
+    def body_contact_state(self, q, qt=None) -> BodyContactResult | None:
+        """Mid-span wall contact of all elements for coordinates ``q`` and velocities ``qt``."""
+        if self.body_contact is None:
+            return None
+        q6 = np.asarray(q, dtype=float).reshape(-1, 6)
+        qt6 = np.zeros_like(q6) if qt is None else np.asarray(qt, float).reshape(-1, 6)
+        x, rot = self.configuration(q6)
+        omega = np.einsum("nij,nj->ni", rot, qt6[:, 3:])
+        return self._pair_results(x[:-1], x[1:], rot[:-1], rot[1:], qt6[:-1, :3], qt6[1:, :3],
+                                  omega[:-1], omega[1:], slice(None))[2]
+
+    @property
+    def has_coupled_loads(self) -> bool:
+        """True when some loads couple the two nodes of an element (pipe-body contact,
+        section damping)."""
+        return self.body_contact is not None or self.section_damping is not None
+
+    def _pair_results(self, xi, xj, rot_i, rot_j, vi, vj, wi, wj, elements):
+        """Generalized loads of the element-coupled terms on both nodes of element rows.
+
+        Returns ``(g_i, g_j, body)``: global forces and body-frame moments, shape (m, 6) each,
+        and the :class:`BodyContactResult` (or None).
+        """
+        rows = xi.shape[0]
+        load_i = np.zeros((rows, 6))
+        load_j = np.zeros((rows, 6))
+        body = None
+        if self.body_contact is not None:
+            slip = self.static_slip
+            body = self.body_contact.evaluate_pairs(
+                xi, xj, rot_i[:, :, 0], rot_j[:, :, 0], vi, vj, wi, wj, elements,
+                friction=self.friction,
+                prescribed_axial_velocity=None if slip is None else slip[0],
+                prescribed_rotation_rate=None if slip is None else slip[1])
+            load_i += body.load_i
+            load_j += body.load_j
+        if self.section_damping is not None:
+            damp_i, damp_j = self.section_damping.pair_loads(xi, xj, rot_i, rot_j, vi, vj, wi,
+                                                             wj, elements)
+            load_i += damp_i
+            load_j += damp_j
+        # moments to the node frames, as Exudyn's rotation coordinates expect
+        load_i[:, 3:] = np.einsum("nji,nj->ni", rot_i, load_i[:, 3:])
+        load_j[:, 3:] = np.einsum("nji,nj->ni", rot_j, load_j[:, 3:])
+        return load_i, load_j, body
+
+    def _pair_rows(self, q_pair, qt_pair, elements):
+        """:meth:`_pair_results` for rows of stacked node-pair coordinates, shape (m, 12)."""
+        first = np.asarray(elements)
+        qi, qj = q_pair[:, :6], q_pair[:, 6:]
+        xi = np.take(self.reference_position, first, axis=0) + qi[:, :3]
+        xj = np.take(self.reference_position, first + 1, axis=0) + qj[:, :3]
+        if self.reference_rotation.any():
+            rot_i = rotation_matrices(np.take(self.reference_rotation, first, axis=0) + qi[:, 3:])
+            rot_j = rotation_matrices(np.take(self.reference_rotation, first + 1, axis=0)
+                                      + qj[:, 3:])
+        else:
+            rot_i = rotation_matrices(qi[:, 3:])
+            rot_j = rotation_matrices(qj[:, 3:])
+        wi = np.einsum("nij,nj->ni", rot_i, qt_pair[:, 3:6])
+        wj = np.einsum("nij,nj->ni", rot_j, qt_pair[:, 9:12])
+        return self._pair_results(xi, xj, rot_i, rot_j, qt_pair[:, :3], qt_pair[:, 6:9], wi, wj,
+                                  first)
 
     # ------------------------------------------------------------------ set-points
     def theta_setpoint(self, t):
@@ -747,6 +845,18 @@ class BeamStringModel:
             out[:, 3:] += np.einsum("nji,nj->ni", rot, moment)
         if factor < 1.0 and self.holding_loads.any():
             out += (1.0 - factor) * _rows_of(self.holding_loads, sel)
+        if self.point_moments.any():
+            out[:, 3:] += factor * np.einsum("nji,nj->ni", rot,
+                                             _rows_of(self.point_moments, sel))
+        if nodes is None and self.has_coupled_loads:
+            # element-coupled loads only on the whole string: the Jacobian's stacked rows
+            # (nodes given) differentiate them separately (_coupled_jacobian_blocks)
+            omega = np.einsum("nij,nj->ni", rot, omega_body)
+            load_i, load_j, _ = self._pair_results(x[:-1], x[1:], rot[:-1], rot[1:], v[:-1],
+                                                   v[1:], omega[:-1], omega[1:], slice(None))
+            coupled = scatter_pairs(load_i, load_j)
+            out += coupled
+            self.last_coupled_loads = coupled
         return out
 
     def generalized_force(self, t, q, qt) -> np.ndarray:
@@ -820,6 +930,64 @@ class BeamStringModel:
         perturbed -= base
         return np.transpose(perturbed, (1, 2, 0)) / steps
 
+    def _coupled_jacobian_blocks(self, t, q, qt, factor_q, factor_qt):
+        """``f_q dg/dq + f_qt dg/dqt`` of the element-coupled loads ``g``, where they act.
+
+        The same directional differences as :meth:`_combined_jacobian_blocks`, over the 12
+        coordinates of each element's node pair, stacked into one evaluation; only the
+        elements whose pipe body touches (or is within a micrometre of) the wall are
+        differentiated, the others' loads being zero around the state.
+
+        Returns
+        -------
+        elements : numpy.ndarray of int, shape (k,)
+            Differentiated elements ``e`` (nodes ``e``, ``e+1``).
+        blocks : numpy.ndarray, shape (k, 12, 12)
+            Rows: the loads on node ``e`` then ``e+1``; columns: their coordinates.
+        """
+        empty = (np.zeros(0, dtype=int), np.zeros((0, 12, 12)))
+        fq, fqt = abs(float(factor_q)), abs(float(factor_qt))
+        if not self.has_coupled_loads or (fq == 0.0 and fqt == 0.0):
+            return empty
+        nn = self.node_count
+        q = np.asarray(q, dtype=float).reshape(nn, 6)
+        qt = np.asarray(qt, dtype=float).reshape(nn, 6)
+        q_pair = np.concatenate([q[:-1], q[1:]], axis=1)
+        qt_pair = np.concatenate([qt[:-1], qt[1:]], axis=1)
+        load_i, load_j, body = self._pair_rows(q_pair, qt_pair, self._all_nodes[:-1])
+        if self.section_damping is not None:
+            active = self._all_nodes[:-1]
+        else:
+            active = np.flatnonzero(body.state.penetration > -_ACTIVE_GAP)
+        count = active.size
+        if count == 0:
+            return empty
+        steps = np.empty(12)
+        for k in range(12):
+            kind = (k % 6) // 3
+            steps[k] = min(_EPS_Q[kind] / fq if fq else np.inf,
+                           _EPS_QT[kind] / fqt if fqt else np.inf)
+        stacked_q = np.empty((12, count, 12))
+        stacked_q[:] = q_pair[active]
+        stacked_qt = np.empty((12, count, 12))
+        stacked_qt[:] = qt_pair[active]
+        for k in range(12):
+            stacked_q[k, :, k] += steps[k] * float(factor_q)
+            stacked_qt[k, :, k] += steps[k] * float(factor_qt)
+        pert_i, pert_j, _ = self._pair_rows(stacked_q.reshape(-1, 12),
+                                            stacked_qt.reshape(-1, 12), np.tile(active, 12))
+        perturbed = np.concatenate([pert_i, pert_j], axis=1).reshape(12, count, 12)
+        perturbed -= np.concatenate([load_i[active], load_j[active]], axis=1)
+        return active, np.transpose(perturbed, (1, 2, 0)) / steps
+
+    def _coupled_triplets(self, elements, blocks) -> np.ndarray:
+        """``(row, column, -value)`` triplets of coupled Jacobian blocks, shape (144 k, 3)."""
+        first = 6 * np.asarray(elements)[:, None, None]
+        local = np.arange(12)
+        rows = np.broadcast_to(first + local[None, :, None], blocks.shape)
+        cols = np.broadcast_to(first + local[None, None, :], blocks.shape)
+        return np.column_stack([rows.reshape(-1), cols.reshape(-1), -blocks.reshape(-1)])
+
     def _stacked_rows(self, copies: int) -> np.ndarray:
         """Node index of each row of ``copies`` stacked copies of the string (kept)."""
         cache = self.__dict__.setdefault("_stacked_rows_cache", {})
@@ -836,10 +1004,26 @@ class BeamStringModel:
         Exudyn callback passes the residual's forces); it must belong to this very state.
         """
         start = time.perf_counter()
+        if base_forces is not None and self.has_coupled_loads:
+            # the stacked differences hold the node-local loads only
+            nn = self.node_count
+            q6 = np.asarray(q, dtype=float).reshape(nn, 6)
+            qt6 = np.asarray(qt, dtype=float).reshape(nn, 6)
+            load_i, load_j, _ = self._pair_rows(np.concatenate([q6[:-1], q6[1:]], axis=1),
+                                                np.concatenate([qt6[:-1], qt6[1:]], axis=1),
+                                                self._all_nodes[:-1])
+            base_forces = (np.asarray(base_forces, dtype=float).reshape(nn, 6)
+                           - scatter_pairs(load_i, load_j))
         data = -self._combined_jacobian_blocks(t, q, qt, factor_q, factor_qt,
                                                base_forces).reshape(-1)
         size = 6 * self.node_count
         matrix = sp.csr_matrix((data, self._jac_cols, self._jac_indptr), shape=(size, size))
+        elements, blocks = self._coupled_jacobian_blocks(t, q, qt, factor_q, factor_qt)
+        if elements.size:
+            extra = self._coupled_triplets(elements, blocks)
+            matrix = matrix + sp.csr_matrix((extra[:, 2], (extra[:, 0].astype(int),
+                                                           extra[:, 1].astype(int))),
+                                            shape=(size, size))
         self.timers.jacobian += time.perf_counter() - start
         self.timers.jacobian_calls += 1
         return matrix
@@ -885,13 +1069,18 @@ class BeamProfiles:
 
     Node arrays (length n+1): ``node_md``, ``lateral_displacement`` (distance from the hole
     axis [m]), ``lateral_angle`` (direction around the hole from the low side [rad]),
-    ``side_force`` (wall normal force at the node [N]), ``side_force_per_length`` [N/m],
+    ``side_force`` (wall normal force at the node contact -- the tool joint or stabiliser
+    [N]), ``side_force_per_length`` (the wall load per length of string: the node's force plus
+    half the mid-span forces of its two elements, over its tributary length [N/m]),
     ``friction_axial`` [N], ``friction_tangential`` [N], ``penetration`` [m],
     ``contact_state`` (1 in contact, 0 free), ``axial_displacement`` [m] (along the path,
     positive downhole), ``rotation_rate`` [rad/s].
     Element arrays (length n): ``element_md``, ``tension`` (axial force [N]), ``torque`` [N m],
     ``bending_moment`` (magnitude [N m]), ``shear_force`` (magnitude [N]), ``curvature``
-    (magnitude [1/m]) at the element mid-points.
+    (magnitude [1/m]) at the element mid-points; the pipe-body contact at the mid-points
+    (:mod:`exudrill.body_contact`, zeros without it): ``body_side_force`` [N],
+    ``body_friction_axial``, ``body_friction_tangential`` [N], ``body_penetration`` [m] and
+    ``body_contact_state`` (1 in contact).
     """
 
     node_md: np.ndarray
@@ -912,6 +1101,16 @@ class BeamProfiles:
     shear_force: np.ndarray
     curvature: np.ndarray
     node_position: np.ndarray
+    body_side_force: np.ndarray
+    body_friction_axial: np.ndarray
+    body_friction_tangential: np.ndarray
+    body_penetration: np.ndarray
+    body_contact_state: np.ndarray
+
+    @property
+    def total_side_force(self) -> float:
+        """Sum of all wall forces, node and pipe-body contacts [N]."""
+        return float(np.sum(self.side_force) + np.sum(self.body_side_force))
 
     def as_dict(self) -> dict:
         """The arrays by name (for a Results container)."""
@@ -958,7 +1157,10 @@ class BeamStringSystem:
             section = exu.BeamSection()
             stiffness = np.diag(model.stiffness[e])
             section.stiffnessMatrix = stiffness
-            section.dampingMatrix = np.diag(model.beta * model.stiffness[e])
+            # exudyn 1.13.6 ignores it; with the model's own section damping it stays zero
+            # so that a later Exudyn that honours it would not damp twice
+            section.dampingMatrix = (np.zeros((6, 6)) if model.section_damping is not None
+                                     else np.diag(model.beta * model.stiffness[e]))
             section.massPerLength = float(model.geometry.linear_mass[e])
             section.inertia = np.diag(model.inertia[e])
             self.elements.append(mbs.AddObject(ObjectBeamGeometricallyExact(
@@ -988,7 +1190,10 @@ class BeamStringSystem:
 
         def force(mbs_, t, item, q, q_t):
             out = model.generalized_force(t, q, q_t)
-            last[0] = (t, q, q_t, out)
+            # the Jacobian's stacked rows hold the node-local loads only
+            local = (out if not model.has_coupled_loads
+                     else out - model.last_coupled_loads.reshape(-1))
+            last[0] = (t, q, q_t, local)
             # Exudyn reads the result as a sequence: a memoryview yields plain floats, a numpy
             # array numpy scalars (measured in string/lumped.py: ~7x slower)
             return memoryview(out)
@@ -1000,7 +1205,12 @@ class BeamStringSystem:
                     and cached[2] == q_t else None)
             blocks = model._combined_jacobian_blocks(t, q, q_t, f_q, f_qt, base)
             np.negative(blocks.reshape(-1), out=triplets[:, 2])
-            self._jacobian.SetWithSparseMatrix(triplets, size, size, useDenseMatrix=False)
+            elements, pair_blocks = model._coupled_jacobian_blocks(t, q, q_t, f_q, f_qt)
+            # Exudyn sums repeated triplets; the element blocks lie inside the beams' own
+            # pattern, so the sparsity of the system matrix does not change
+            values = (triplets if not elements.size else
+                      np.vstack([triplets, model._coupled_triplets(elements, pair_blocks)]))
+            self._jacobian.SetWithSparseMatrix(values, size, size, useDenseMatrix=False)
             model.timers.jacobian += time.perf_counter() - start
             model.timers.jacobian_calls += 1
             return self._jacobian
@@ -1099,12 +1309,24 @@ class BeamStringSystem:
             friction_a, friction_t = contact.friction_axial, contact.friction_tangential
             penetration = contact.penetration
         force, moment, curvature = self.element_outputs()
+        body = m.body_contact_state(q, qt)
+        ne = nn - 1
+        if body is None:
+            body_normal = body_a = body_t = np.zeros(ne)
+            body_penetration = np.full(ne, -np.inf)
+        else:
+            body_normal = body.state.normal_force
+            body_a = body.state.friction_axial
+            body_t = body.state.friction_tangential
+            body_penetration = body.state.penetration
+        wall_load = normal_force + scatter_pairs(0.5 * body_normal[:, None],
+                                                 0.5 * body_normal[:, None])[:, 0]
         return BeamProfiles(
             node_md=m.geometry.node_md.copy(),
             lateral_displacement=distance,
             lateral_angle=high_side_angle(offset, tangent),
             side_force=normal_force,
-            side_force_per_length=normal_force / m.tributary,
+            side_force_per_length=wall_load / m.tributary,
             friction_axial=friction_a,
             friction_tangential=friction_t,
             penetration=penetration,
@@ -1118,6 +1340,11 @@ class BeamStringSystem:
             shear_force=np.hypot(force[:, 1], force[:, 2]),
             curvature=np.linalg.norm(curvature[:, 1:], axis=1),
             node_position=x,
+            body_side_force=body_normal,
+            body_friction_axial=body_a,
+            body_friction_tangential=body_t,
+            body_penetration=body_penetration,
+            body_contact_state=(body_normal > 0.0).astype(int),
         )
 
     def sensors(self, t=None) -> BeamSensors:

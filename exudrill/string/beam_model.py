@@ -34,6 +34,7 @@ import numpy as np
 from exudyn.itemInterface import MarkerNodeRigid
 
 from ..bit import BottomContact
+from ..body_contact import PipeBodyContact, body_wall, scatter_pairs
 from ..contact import (
     WallContact,
     axis_angle,
@@ -45,7 +46,14 @@ from ..contact import (
 from ..errors import ConfigError, ModelError
 from ..stiff_string import low_side_offset
 from ..surface import Drawworks, TopDrive
-from .beam import BeamDamping, BeamStringModel, Imbalance, dynamic_settings, solve_static
+from .beam import (
+    BeamDamping,
+    BeamStringModel,
+    Imbalance,
+    dynamic_settings,
+    solve_static,
+    straight_reference,
+)
 from .geometry import StringGeometry
 from .lumped import GRAVITY, FluidField, Sensors, StringDamping
 
@@ -60,7 +68,8 @@ MAX_ELEMENT_LENGTH = 30.0
 
 #: Beam-only parameters accepted in ``SimulationOptions.string_options``.
 STRING_OPTIONS = ("bending_ratio", "bending_frequency", "fluid_lateral", "wall_stiffness",
-                  "wall_damping", "imbalances", "reference", "static_steps")
+                  "wall_damping", "body_contact", "section_damping", "imbalances", "reference",
+                  "static_steps")
 
 
 @dataclass(frozen=True)
@@ -70,9 +79,11 @@ class BeamProfileSet:
     The first five are the lumped model's (:class:`exudrill.string.lumped.Profiles`):
     ``tension`` [N] and ``torque`` [N m] (element mid-point values averaged to the nodes),
     ``axial_velocity`` [m/s] along the path, ``rotation_rate`` [rad/s] about the pipe axis and
-    ``contact_force`` (wall normal force) [N]; then ``lateral_displacement`` (distance of the
-    pipe axis from the hole axis) [m], ``bending_moment`` [N m] and ``contact_state`` (1 in
-    contact, 0 free).
+    ``contact_force`` (wall normal force: the node contact plus half the pipe-body contacts
+    of the adjacent elements, the statically equivalent node load) [N]; then
+    ``lateral_displacement`` (distance of the pipe axis from the hole axis) [m],
+    ``bending_moment`` [N m] and ``contact_state`` (1 where the node or the pipe body next
+    to it touches, 0 free).
     """
 
     tension: np.ndarray
@@ -83,6 +94,23 @@ class BeamProfileSet:
     lateral_displacement: np.ndarray
     bending_moment: np.ndarray
     contact_state: np.ndarray
+
+
+def _element_mean(node_values):
+    """Mean of the two nodes of each element."""
+    v = np.asarray(node_values, dtype=float)
+    return 0.5 * (v[:-1] + v[1:])
+
+
+def _to_nodes_rows(element_rows):
+    """Element rows (n, k) to nodes (n+1, k): the ends take their element, interior nodes
+    the mean of their two elements."""
+    e = np.asarray(element_rows, dtype=float)
+    out = np.empty((e.shape[0] + 1, e.shape[1]))
+    out[0] = e[0]
+    out[1:-1] = 0.5 * (e[:-1] + e[1:])
+    out[-1] = e[-1]
+    return out
 
 
 def _to_nodes(element_values, bit_value=None):
@@ -116,9 +144,9 @@ class BeamSimulationModel:
         Initial hole-bottom md [m]; None: off bottom.
     damping : StringDamping, optional
         Axial and torsional modal ratios and axial/torsional fluid drag, as for the lumped
-        string.  The modal ratios (and ``bending_ratio``) become Exudyn's section damping,
-        which exudyn 1.13.6's beam element ignores (measured, docs/beam_string.md sec. 7):
-        the damping that acts is the fluid drag and the integrator's numerical damping.
+        string.  The modal ratios (and ``bending_ratio``) act as section damping with
+        ``section_damping=True``; otherwise the damping that acts is the fluid drag and the
+        integrator's numerical damping (exudyn 1.13.6's beam ignores its section damping).
     fluid : FluidField, optional
     buoyancy : {"factor"}
         The beam carries the effective tension (buoyancy-factor form) only.
@@ -130,6 +158,15 @@ class BeamSimulationModel:
     wall_stiffness, wall_damping : float
         Penalty wall stiffness [N/m per m of string] and damping ratio [-] of the contact
         (:func:`exudrill.contact.default_wall`).
+    body_contact : bool
+        Wall contact of the pipe body at the element mid-points as well as at the nodes
+        (:mod:`exudrill.body_contact`, with :func:`exudrill.body_contact.body_wall` from
+        ``wall_stiffness`` and ``wall_damping``).
+    section_damping : bool
+        Let the modal ratios act as strain-rate section damping
+        (:mod:`exudrill.string.section_damping`); off by default because the static start
+        does not hold its steady loads (measured on the friction-test well sliding at
+        0.2 m/s: a 3.4 kN hook-load and 0.5 rpm bit-speed transient; docs/beam_string.md).
     imbalances : sequence of Imbalance or mappings, optional
         Mass imbalances (``node``, ``mass`` [kg], ``eccentricity`` [m], ``phase`` [rad]).
     reference : {"straight", "curved"}
@@ -151,8 +188,9 @@ class BeamSimulationModel:
                  buoyancy: str = "factor", gravity: float = GRAVITY,
                  bending_ratio: float = 0.02, bending_frequency: float = 1.0,
                  fluid_lateral: float = 50.0, wall_stiffness: float = 1.0e6,
-                 wall_damping: float = 0.2, imbalances=(), reference: str = "straight",
-                 static_steps: int = 20):
+                 wall_damping: float = 0.2, body_contact: bool = False,
+                 section_damping: bool = False, imbalances=(),
+                 reference: str = "straight", static_steps: int = 20):
         if not isinstance(geometry, StringGeometry):
             raise ModelError("geometry must be a StringGeometry")
         if viscous_friction is not None:
@@ -188,6 +226,19 @@ class BeamSimulationModel:
         contact = WallContact(geometry, wall=wall, friction_law=friction_law,
                               mu_axial=mu_axial, mu_rotational=mu_rotational,
                               axial_friction_moment=False)
+        if not isinstance(body_contact, bool):
+            raise ConfigError(f"body_contact must be true or false, got {body_contact!r}",
+                              key="string_options.body_contact")
+        body = None
+        if body_contact:
+            # per-node factors (the protocol's) averaged to the elements
+            body = PipeBodyContact(
+                geometry, contact, element_length=straight_reference(geometry)[1],
+                mu_axial=None if mu_axial is None else _element_mean(contact.mu_axial),
+                mu_rotational=(None if mu_rotational is None
+                               else _element_mean(contact.mu_rotational)),
+                wall=body_wall(geometry, stiffness_per_length=wall_stiffness,
+                               damping_ratio=wall_damping))
         self.geometry = geometry
         self.node_count = geometry.node_count
         self.dof_count = 6 * geometry.node_count
@@ -197,7 +248,9 @@ class BeamSimulationModel:
         self.buoyancy = buoyancy
         self.static_steps = static_steps
         self.beam = BeamStringModel(
-            geometry, contact=contact, friction=True, top_axial="block", top_rotation="speed",
+            geometry, contact=contact, body_contact=body if body is not None else False,
+            section_damping=bool(section_damping),
+            friction=True, top_axial="block", top_rotation="speed",
             top_drive=top_drive, drawworks=drawworks, bit_law=bit_law,
             bottom_contact=bottom_contact, hole_depth=hole_depth, damping=beam_damping,
             fluid=fluid, gravity=gravity, imbalances=tuple(_imbalance(i) for i in imbalances),
@@ -360,7 +413,7 @@ class BeamSimulationModel:
                 tob = 0.0
                 if on_bottom:
                     tob = -float(self.bit_law.evaluate(float(wob), float(rotation_rate)).torque)
-                q, surface_torque = self._twisted(q, b.contact_state(q), tob)
+                q, surface_torque = self._twisted(q, tob)
                 self._check_torque_limit(surface_torque)
                 contact.friction_torque = True
                 data = mbs.systemData
@@ -386,9 +439,18 @@ class BeamSimulationModel:
             s.bottom_md = self.bit_md0 + self.bit_displacement(q) - wob / b.bottom_contact.stiffness
         q6 = q.reshape(-1, 6)
         rot = b.configuration(q6)[1]
+        axes = rot[:, :, 0]
         qt6 = np.zeros_like(q6)
-        qt6[:, :3] = float(axial_velocity) * rot[:, :, 0]
-        qt6[:, 3] = float(rotation_rate)
+        qt6[:, :3] = float(axial_velocity) * axes
+        if axial_velocity:
+            # sliding along the bent string turns each node frame at v times the string's
+            # curvature (the elements' relative rotations per length, as Exudyn measures
+            # them); without it the start has spurious bending rates that the section
+            # damping resists (a 0.2 rpm kick at the bit, measured)
+            relative = rotation_vectors(np.einsum("nji,njk->nik", rot[:-1], rot[1:]))
+            per_length = relative / b.element_length[:, None]
+            qt6[:, 3:] = float(axial_velocity) * _to_nodes_rows(per_length)
+        qt6[:, 3] += float(rotation_rate)
         return q, qt6.reshape(-1)
 
     def _check_torque_limit(self, torque):
@@ -397,16 +459,24 @@ class BeamSimulationModel:
             raise ModelError(f"the steady surface torque {abs(torque):.4g} N m exceeds the "
                              f"top-drive torque limit {limit:.4g} N m")
 
-    def _twisted(self, q, wall, tob):
+    def _twisted(self, q, tob):
         """``q`` with every node turned about its axis by the static twist (step 2 of
-        :meth:`equilibrium`), and the surface torque [N m]; ``wall`` the contact state with
-        the prescribed slip."""
+        :meth:`equilibrium`), and the surface torque [N m]; the friction is that of the
+        model's prescribed slip, at the node and the pipe-body contacts."""
         b = self.beam
         g = self.geometry
+        wall = b.contact_state(q)
         resisting = -b.contact.contact_radius * wall.friction_tangential  # [N m] per node
         below = np.cumsum(resisting[::-1])[::-1]
         element_torque = tob + below[1:]
         surface_torque = tob + below[0]
+        body = b.body_contact_state(q)
+        if body is not None:
+            # the mid-span contact of element e sits where the element torque acts: half
+            body_torque = -b.body_contact.body_radius * body.state.friction_tangential
+            body_below = np.cumsum(body_torque[::-1])[::-1]
+            element_torque = element_torque + body_below - 0.5 * body_torque
+            surface_torque = surface_torque + body_below[0]
         gain = self.top_drive.controller.integral_gain
         top = -surface_torque / gain if gain > 0.0 else 0.0
         element_twist = element_torque * g.element_length / g.torsional_stiffness
@@ -533,15 +603,24 @@ class BeamSimulationModel:
         wob = self._wob(q6, qt6)
         tob = -float(self.bit_law.evaluate(wob, qt6[-1, 3]).torque) if wob > 0.0 else 0.0
         contact = b.contact_state(q6, qt6)
+        wall_load = contact.normal_force.copy()
+        in_contact = contact.normal_force > 0.0
+        body = b.body_contact_state(q6, qt6)
+        if body is not None:
+            # the statically equivalent node load: half of each adjacent mid-span contact
+            half = 0.5 * body.state.normal_force[:, None]
+            wall_load += scatter_pairs(half, half)[:, 0]
+            touching = (body.state.normal_force > 0.0).astype(float)[:, None]
+            in_contact |= scatter_pairs(touching, touching)[:, 0] > 0.0
         return BeamProfileSet(
             tension=_to_nodes(tension, -(wob + self.fluid.bit_pressure_force)),
             torque=_to_nodes(torque, tob),
             axial_velocity=self._axial_velocity(q6, qt6),
             rotation_rate=qt6[:, 3].copy(),
-            contact_force=contact.normal_force.copy(),
+            contact_force=wall_load,
             lateral_displacement=contact.distance.copy(),
             bending_moment=_to_nodes(bending),
-            contact_state=(contact.normal_force > 0.0).astype(float),
+            contact_state=in_contact.astype(float),
         )
 
 

@@ -48,8 +48,12 @@ def test_axial_and_torsional_natural_frequencies_of_a_free_end_string():
 def _rotating_bha(imbalances, end_time=8.0):
     g = planar_geometry([UniformSection(60.0, 0.2032, 0.0714, name="collar")], 3.0,
                         hole_diameter=0.3112, friction=0.25)
+    # fluid damping only: section (internal) damping of a spinning pipe turns its static sag
+    # sideways (the rotating-damping effect of rotordynamics, Genta 2005 ch. 3: 14 um at the
+    # bit here), which would blur the control run's "no lateral motion without imbalance"
     model = BeamStringModel(g, top_axial="fixed", top_rotation="speed", imbalances=imbalances,
-                            damping=BeamDamping(bending_ratio=0.05, fluid_lateral=200.0))
+                            damping=BeamDamping(bending_ratio=0.05, fluid_lateral=200.0),
+                            section_damping=False)
     _, system = build(model)
     solve_static(system)
     run = run_dynamic(system, end_time, 5e-3,
@@ -90,7 +94,8 @@ def _first_mode_vibration(axial_ratio=0.0, fluid_axial=0.0, periods=10):
     model = BeamStringModel(g, wall_contact=False, top_axial="fixed", top_rotation="fixed",
                             gravity=0.0,
                             damping=BeamDamping(axial_ratio=axial_ratio, torsional_ratio=0.0,
-                                                bending_ratio=0.0, fluid_axial=fluid_axial))
+                                                bending_ratio=0.0, fluid_axial=fluid_axial),
+                            section_damping=True)
     _, system = build(model)
     mbs = system.mbs
     q0 = model.initial_coordinates().reshape(-1, 6)
@@ -132,10 +137,10 @@ def test_only_damping_removes_energy_from_the_beam_string():
     assert _decay(time, hook, period) == pytest.approx(np.exp(-9.0 * decrement), rel=0.05)
 
 
-@pytest.mark.xfail(strict=True, reason="exudyn 1.13.6 ObjectBeamGeometricallyExact ignores "
-                   "BeamSection.dampingMatrix: with a 2 % axial ratio the first mode keeps "
-                   "99.9999 % of its swing over 9 periods (docs/beam_string.md sec. 7)")
 def test_section_damping_decays_the_first_axial_mode():
+    """Stiffness-proportional section damping (exudrill.string.section_damping; Exudyn's own
+    section damping matrix is ignored by exudyn 1.13.6) with a 2 % ratio at the first axial
+    mode decays it by nine logarithmic decrements over nine periods, within 5 %."""
     zeta = 0.02
     time, hook, period, _ = _first_mode_vibration(axial_ratio=zeta)
     decrement = 2.0 * np.pi * zeta / np.sqrt(1.0 - zeta * zeta)

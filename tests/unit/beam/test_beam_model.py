@@ -111,9 +111,12 @@ def test_node_weights_equal_the_buoyed_string_weight():
 
 def test_block_jacobian_matches_central_differences():
     g = planar_geometry([UniformSection(100.0)], 10.0, start_inclination=1.0, friction=0.3)
+    # node-local loads only: pipe-body contact and section damping couple nodes
+    # (tests/unit/beam/test_body_contact.py)
     model = BeamStringModel(g, imbalances=[Imbalance(-2, 2.0, 0.05)], hole_depth=100.0,
                             damping=BeamDamping(fluid_lateral=20.0, fluid_axial=5.0,
-                                                fluid_torsional=1.0))
+                                                fluid_torsional=1.0), body_contact=False,
+                            section_damping=False)
     rng = np.random.default_rng(3)
     q = model.initial_coordinates().reshape(-1, 6)
     low = np.array([0.0, 0.0, 1.0]) - g.node_tangent[:, 2:3] * g.node_tangent
@@ -179,7 +182,9 @@ def test_exudyn_callbacks_give_the_model_forces_and_jacobian():
         dense = jacobian(system.mbs, 0.2, 0, list(state[0]), list(state[1]), 3.9e-5,
                          7.5e-3).Convert2DenseMatrix()
         expected = model.jacobian_matrix(0.2, state[0], state[1], 3.9e-5, 7.5e-3).toarray()
-        assert np.allclose(dense, expected, rtol=0.0, atol=1e-12 * np.max(np.abs(expected)))
+        # the callback's node-local base is the residual minus the element-coupled loads
+        # (section damping), whose round-off (~1e-16 of the forces) the 1e-8 steps amplify
+        assert np.allclose(dense, expected, rtol=0.0, atol=1e-7 * np.max(np.abs(expected)))
 
 
 def test_top_drive_torque_follows_the_pi_law():
