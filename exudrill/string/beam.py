@@ -17,11 +17,11 @@ shear coefficient of a hollow circle (Cowper 1966, Table 1):
     k = 6 (1 + nu)(1 + m^2)^2 / [(7 + 6 nu)(1 + m^2)^2 + (20 + 12 nu) m^2],  m = ID/OD.   (1)
 
 Section damping is stiffness proportional, ``D = beta C`` per strain component, with
-``beta = 2 zeta / omega`` from modal ratios (:class:`BeamDamping`), handed to Exudyn as the
-section's damping matrix -- which exudyn 1.13.6's ``ObjectBeamGeometricallyExact`` ignores
-(measured: a 2 % axial ratio leaves the first axial mode undamped over 9 periods;
-tests/validation/test_beam_dynamics.py keeps that as a strict xfail).  The damping that acts
-is the fluid drag per length (lateral, axial, torsional; mass proportional, in the force
+``beta = 2 zeta / omega`` from modal ratios (:class:`BeamDamping`).  exudyn 1.13.6's
+``ObjectBeamGeometricallyExact`` ignores the section's damping matrix (measured: a 2 % axial
+ratio left the first axial mode undamped over 9 periods), so with ``section_damping=True`` it
+is applied as strain-rate loads of our own (:mod:`exudrill.string.section_damping`).  Always
+acting: the fluid drag per length (lateral, axial, torsional; mass proportional, in the force
 function) and generalized-alpha's numerical damping (rho_inf < 1).
 
 **Bending from the well curvature.**  Exudyn measures strains from the *reference*
@@ -61,8 +61,11 @@ nodes with a vectorised force function (EXUDYN_NOTES "3-D beam string"):
   eccentric mass ``m`` at ``r`` in the node frame;
 * lateral, axial and torsional fluid damping per length.
 
-Every term depends only on its own node, so the Jacobian is block diagonal (6 x 6 per node)
-and is computed by forward differences for all nodes at once: Exudyn needs only the combination
+These terms depend only on their own node, so their Jacobian is block diagonal (6 x 6 per
+node); the optional pipe-body contact between the nodes (:mod:`exudrill.body_contact`) and
+the section damping couple the two nodes of an element and add 12 x 12 element blocks
+(:meth:`BeamStringModel._coupled_jacobian_blocks`).  Both are computed by forward differences
+for all nodes (elements) at once: Exudyn needs only the combination
 ``f_q df/dq + f_qt df/dqt``, so the 6 states of every node perturbed along ``(f_q e_k, f_qt e_k)``
 are stacked into one evaluation of the force function (6 N rows; the unperturbed forces are
 those of the residual just evaluated at the same state), instead of 12 N evaluations
