@@ -56,17 +56,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..contact import cross as _cross
 from ..contact import rotation_matrices, rotation_vectors
 from ..errors import ConfigError
-
-
-def _cross(a, b):
-    """Row-wise cross product of (m, 3) arrays (faster than ``np.cross`` for small rows)."""
-    out = np.empty(np.broadcast_shapes(a.shape, b.shape))
-    out[:, 0] = a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1]
-    out[:, 1] = a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2]
-    out[:, 2] = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
-    return out
 
 
 def mean_frames(rot_i, rot_j) -> np.ndarray:

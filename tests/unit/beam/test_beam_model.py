@@ -182,9 +182,7 @@ def test_exudyn_callbacks_give_the_model_forces_and_jacobian():
         dense = jacobian(system.mbs, 0.2, 0, list(state[0]), list(state[1]), 3.9e-5,
                          7.5e-3).Convert2DenseMatrix()
         expected = model.jacobian_matrix(0.2, state[0], state[1], 3.9e-5, 7.5e-3).toarray()
-        # the callback's node-local base is the residual minus the element-coupled loads
-        # (section damping), whose round-off (~1e-16 of the forces) the 1e-8 steps amplify
-        assert np.allclose(dense, expected, rtol=0.0, atol=1e-7 * np.max(np.abs(expected)))
+        assert np.allclose(dense, expected, rtol=0.0, atol=1e-12 * np.max(np.abs(expected)))
 
 
 def test_top_drive_torque_follows_the_pi_law():
