@@ -102,22 +102,12 @@ def _element_mean(node_values):
     return 0.5 * (v[:-1] + v[1:])
 
 
-def _to_nodes_rows(element_rows):
-    """Element rows (n, k) to nodes (n+1, k): the ends take their element, interior nodes
-    the mean of their two elements."""
-    e = np.asarray(element_rows, dtype=float)
-    out = np.empty((e.shape[0] + 1, e.shape[1]))
-    out[0] = e[0]
-    out[1:-1] = 0.5 * (e[:-1] + e[1:])
-    out[-1] = e[-1]
-    return out
-
-
 def _to_nodes(element_values, bit_value=None):
     """Element mid-point values to nodes: ends take their element (or the mean with the bit
-    boundary value), interior nodes the mean of their two elements (as the lumped string)."""
+    boundary value), interior nodes the mean of their two elements (as the lumped string).
+    Rows of vectors, shape (n, k), give (n+1, k)."""
     e = np.asarray(element_values, dtype=float)
-    out = np.empty(e.size + 1)
+    out = np.empty((e.shape[0] + 1,) + e.shape[1:])
     out[0] = e[0]
     out[1:-1] = 0.5 * (e[:-1] + e[1:])
     out[-1] = e[-1] if bit_value is None else 0.5 * (e[-1] + bit_value)
@@ -449,7 +439,7 @@ class BeamSimulationModel:
             # damping resists (a 0.2 rpm kick at the bit, measured)
             relative = rotation_vectors(np.einsum("nji,njk->nik", rot[:-1], rot[1:]))
             per_length = relative / b.element_length[:, None]
-            qt6[:, 3:] = float(axial_velocity) * _to_nodes_rows(per_length)
+            qt6[:, 3:] = float(axial_velocity) * _to_nodes(per_length)
         qt6[:, 3] += float(rotation_rate)
         return q, qt6.reshape(-1)
 
