@@ -361,7 +361,7 @@ class BeamStringModel:
         Contact with the borehole wall at every node.
     contact : WallContact, optional
         Contact and friction setup (penalty law, friction law and factors, contact radii);
-        default ``WallContact(geometry)``.
+        default ``WallContact(geometry)``; refused (ConfigError) with ``wall_contact=False``.
     body_contact : bool or PipeBodyContact
         Wall contact of the pipe body at the middle of every element
         (:class:`exudrill.body_contact.PipeBodyContact`); True builds the default one on
@@ -468,6 +468,10 @@ class BeamStringModel:
             raise ModelError(f"fluid field has {self.fluid.density_outside.size} nodes, the "
                              f"string {nn}")
         self.wall_contact = bool(wall_contact)
+        if contact is not None and not self.wall_contact:
+            # the two say opposite things; refusing is safer than guessing which one is meant
+            raise ConfigError("contact given with wall_contact=False: pass wall_contact=True "
+                              "to use it, or leave contact out", key="contact")
         self.contact = contact if contact is not None else (
             WallContact(g) if wall_contact else None)
         self.friction = bool(friction)

@@ -4,7 +4,7 @@ import exudyn as exu
 import numpy as np
 import pytest
 
-from exudrill.contact import rotation_vectors
+from exudrill.contact import WallContact, rotation_vectors
 from exudrill.errors import ConfigError, ModelError
 from exudrill.string.beam import (
     BeamDamping,
@@ -240,6 +240,10 @@ def test_model_validation():
         Imbalance(1, 0.0, 0.1)
     with pytest.raises(ModelError):
         BeamStringModel(g, fluid=FluidField(3, 1000.0))
+    with pytest.raises(ConfigError, match="wall_contact=False") as error:
+        BeamStringModel(g, wall_contact=False, contact=WallContact(g))  # contradictory
+    assert error.value.key == "contact"
+    assert BeamStringModel(g, contact=WallContact(g)).contact is not None
     model = BeamStringModel(g, supports=[Support(0)])
     with pytest.raises(ModelError):
         model.node_forces(0.0, np.zeros(12), np.zeros(12))
