@@ -14,8 +14,11 @@ Runs ``models/scenarios/friction_test.yaml`` exactly as ``exudrill run`` does (3
 * with ``--convergence``: the coupling-step study of docs/coupling.md (coupling steps 1.6,
   0.8, 0.4, 0.2 s against 0.1 s: WOB, hook load, bit pressure force, bottom-hole pressure).
 
+* with ``--string-model beam``: the same on the 3-D beam string; with ``--compare-models``
+  the experiment's analysis (friction factors, hook loads, torques) of both string models.
+
 Usage: python benchmarks/bench_friction_test.py [--repeat 3] [--profile] [--convergence]
-       [--quick] [--core 0]
+       [--quick] [--core 0] [--string-model beam] [--compare-models]
 Target (issue 5): at least 20x faster than real time on one core.
 """
 
@@ -45,8 +48,9 @@ CASE = data_root() / "models" / "scenarios" / "friction_test.yaml"
 COMPARED = ("wob", "hook_load", "bit_pressure_force", "bottomhole_pressure")
 
 
-def build(quick=False, coupling_step=None):
+def build(quick=False, coupling_step=None, string_model="lumped"):
     case = load_case(CASE)
+    case = replace(case, options=replace(case.options, string_model=string_model))
     coupling = None
     if coupling_step is not None:
         case = replace(case, options=replace(case.options, coupling_step=coupling_step))
@@ -54,8 +58,8 @@ def build(quick=False, coupling_step=None):
     return CoupledSimulation.from_case(case, quick=quick, coupling=coupling)
 
 
-def timed_run(quick):
-    run = build(quick)
+def timed_run(quick, string_model="lumped"):
+    run = build(quick, string_model=string_model)
     cpu = time.process_time()
     started = time.perf_counter()
     results = run.run(measure_costs=True)
@@ -112,6 +116,39 @@ def convergence(quick, steps=(1.6, 0.8, 0.4, 0.2), reference=0.1):
     return rows
 
 
+#: Key numbers of the experiment's analysis compared between the string models.
+KEY_NUMBERS = ("bit_start_delay", "bit_peak_speed_rpm", "wob_at_block_stop", "drilled",
+               "held_surface_torque", "surface_torque_after_pick_up", "unwound_fraction")
+
+
+def compare_models(quick):
+    """The experiment's analysis with the lumped and the 3-D beam string (docs/experiments.md)."""
+    from exudrill.experiments import ExperimentContext, experiment_for
+
+    analysis, speed = {}, {}
+    for model in ("lumped", "beam"):
+        run, results, wall, cpu = timed_run(quick, model)
+        analysis[model] = experiment_for("friction_test").analyse(
+            results, ExperimentContext.from_run(run))
+        speed[model] = (results.metadata["simulated_time"] / wall,
+                        results.metadata["simulated_time"] / cpu)
+    print(f"\n{'':32s} {'lumped':>12s} {'beam':>12s} {'beam/lumped':>12s}")
+    print(f"{'real-time factor (wall, CPU)':32s} "
+          + " ".join(f"{speed[m][0]:5.1f},{speed[m][1]:5.1f}" for m in ("lumped", "beam")))
+    rows = [(key, analysis["lumped"][key], analysis["beam"][key]) for key in KEY_NUMBERS]
+    for mode, values in analysis["lumped"]["calibration"].items():
+        beam = analysis["beam"]["calibration"][mode]
+        rows.append((f"{mode}: hook load [N]", values["hook_load"], beam["hook_load"]))
+        if "surface_torque" in values:
+            rows.append((f"{mode}: torque [N m]", values["surface_torque"],
+                         beam["surface_torque"]))
+        rows.append((f"{mode}: friction factor (input {values['input_factor']:g})",
+                     values["factor"], beam["factor"]))
+    for name, lumped, beam in rows:
+        print(f"{name:32s} {lumped:12.5g} {beam:12.5g} {beam / lumped:12.4f}")
+    return analysis
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=1)
@@ -119,12 +156,16 @@ def main(argv=None):
     parser.add_argument("--convergence", action="store_true")
     parser.add_argument("--quick", action="store_true", help="the CI-size version")
     parser.add_argument("--core", type=int, default=None, help="pin the process to one core")
+    parser.add_argument("--string-model", choices=("lumped", "beam"), default="lumped")
+    parser.add_argument("--compare-models", action="store_true",
+                        help="also run the experiment with both string models and compare "
+                        "its analysis (friction factors, hook loads, torques)")
     args = parser.parse_args(argv)
     if args.core is not None and hasattr(os, "sched_setaffinity"):
         os.sched_setaffinity(0, {args.core})
     best = None
     for _ in range(max(args.repeat, 1)):
-        run, results, wall, cpu = timed_run(args.quick)
+        run, results, wall, cpu = timed_run(args.quick, args.string_model)
         if best is None or wall < best[2]:
             best = (run, results, wall, cpu)
     run, results, wall, cpu = best
@@ -154,6 +195,8 @@ def main(argv=None):
         print(table)
     if args.convergence:
         convergence(args.quick)
+    if args.compare_models:
+        compare_models(args.quick)
 
 
 if __name__ == "__main__":

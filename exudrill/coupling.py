@@ -967,6 +967,7 @@ class CoupledSimulation:
         #: Wall time spent in the string model's force and Jacobian functions [s] (measured
         #: when ``run(measure_costs=True)``).
         self.user_function_time = 0.0
+        self._own_timer = None
 
     @classmethod
     def from_case(cls, case, *, quick: bool = False, options=None, coupling=None,
@@ -1052,8 +1053,17 @@ class CoupledSimulation:
         self.simulation.add_hook(post_step=lambda t, s: callback(t) is not False)
 
     def _instrument(self):
-        """Time the string model's force and Jacobian user functions (instance wrappers)."""
+        """Time the string model's force and Jacobian user functions.
+
+        A model that times its own user functions (``user_function_seconds()``, the beam
+        string, whose Exudyn callbacks are closures an instance wrapper would not see) is read
+        at the end; the lumped string's methods are wrapped.
+        """
         model = self.simulation.model
+        own_timer = getattr(model, "user_function_seconds", None)
+        if own_timer is not None:
+            self._own_timer = (own_timer, own_timer())
+            return
 
         def timed(function):
             def wrapper(*args):
@@ -1121,6 +1131,9 @@ class CoupledSimulation:
         if self.budget is not None:
             meta["energy_budget"] = self.budget.summary()
         if measure_costs:
+            if self._own_timer is not None:
+                timer, start = self._own_timer
+                self.user_function_time = timer() - start
             timings = coupler.timings
             coupling = timings["fluid_loads"] + timings["exchange"] + timings["recording"]
             meta["cost_split"] = {

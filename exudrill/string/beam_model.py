@@ -254,6 +254,11 @@ class BeamSimulationModel:
         """The drive state (set-points, windup, hole bottom, ROP) the run's hooks write."""
         return self.beam.state
 
+    def user_function_seconds(self) -> float:
+        """Wall seconds spent so far in the force and Jacobian user functions [s]."""
+        timers = self.beam.timers
+        return timers.force + timers.jacobian
+
     @property
     def fluid(self) -> FluidField:
         return self.beam.fluid

@@ -73,7 +73,24 @@ def test_progress_bar_and_last_line(tmp_path, capsys):
     assert main(["run", str(case), "--out", str(out), "--force", "--no-progress"]) == 0
 
 
-def write_short_case(folder, steps, options=""):
+def test_a_beam_string_case_runs_end_to_end(tmp_path, capsys):
+    """``options.string_model: beam`` through the CLI: the result folder, the beam's lateral
+    profiles and a cost split that times the beam's own user functions."""
+    case = write_short_case(tmp_path, "steps:\n  - {action: pump, flow: 1000 L/min, ramp: 1 s}\n"
+                                      "  - {action: rotate, speed: 60 rpm, ramp: 2 s, at: 0 s}\n"
+                                      "  - {action: rest, until: 3 s}\n",
+                            ", string_model: beam", element_length="30 m", step="20 ms")
+    out = tmp_path / "out"
+    assert main(["run", str(case), "--out", str(out), "--no-progress"]) == 0
+    results = load_results(out / "results.nc")
+    assert results.completed and results.metadata["string_model"] == "beam"
+    assert results["lateral_displacement"].shape[0] == results.time.size
+    assert results["surface_rpm"][-1] == pytest.approx(2.0 * np.pi, rel=0.05)  # 60 rpm in SI
+    split = json.loads((out / "summary.json").read_text())["cost_split"]
+    assert 0.0 < split["user_functions"] < split["wall"]
+
+
+def write_short_case(folder, steps, options="", element_length="100 m", step="50 ms"):
     """A case on a 1200 m vertical well with the bundled string and mud."""
     md = np.arange(0.0, 1200.0 + 1e-9, 100.0)
     (folder / "short.csv").write_text("md[m],inc[deg],azi[deg]\n" + "\n".join(
@@ -87,7 +104,8 @@ def write_short_case(folder, steps, options=""):
         f"name: short_case\nwell: {folder / 'short.yaml'}\n"
         f"string: {ROOT / 'models/strings/friction_test_3d.yaml'}\n"
         f"mud: {ROOT / 'models/muds/wbm_1200.yaml'}\n"
-        "options: {output_interval: 0.5 s, element_length: 100 m, solver_step: 50 ms, "
+        f"options: {{output_interval: 0.5 s, element_length: {element_length}, "
+        f"solver_step: {step}, "
         f"coupling_step: 1 s, bit_off_bottom: 10 m{options}}}\n" + steps)
     return path
 
