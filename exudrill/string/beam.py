@@ -160,7 +160,8 @@ class BeamDamping:
         Modal damping ratio [-] of the first axial / torsional mode of the fixed-free string,
         from ``beta = 2 zeta / omega_1``, ``omega_1 = pi c / (2 L)``.
     bending_ratio : float
-        Damping ratio [-] of bending (and shear) at ``bending_frequency``.
+        Damping ratio [-] of bending at ``bending_frequency`` (shear is not damped: see
+        :func:`damping_coefficients`).
     bending_frequency : float
         [Hz], e.g. the rotary speed.
     fluid_lateral, fluid_axial : float
@@ -281,8 +282,13 @@ def damping_coefficients(geometry: StringGeometry, damping: BeamDamping) -> np.n
     """Stiffness-proportional damping factors ``beta`` per strain component [s], shape (6,).
 
     Axial and torsional from the first fixed-free mode of the whole string,
-    ``omega_1 = pi c / (2 L)`` with the length-weighted wave speed ``c``; bending and shear at
-    ``bending_frequency``.
+    ``omega_1 = pi c / (2 L)`` with the length-weighted wave speed ``c``; bending at
+    ``bending_frequency``.  Shear gets none: the shear strain of a 2-node element also holds
+    the angle between its node axes and its chord, and a spinning string turns that angle at
+    the rotary speed, so stiffness-proportional shear damping dissipated 19 kW at 60 rpm on
+    the friction-test well (3.1 kN m, a third of the torque; bending 0.2 kW) through strains
+    that are not the pipe's.  The shear modes are far above the drilling band and are damped
+    by the integrator's numerical dissipation (rho_inf 0.6).
     """
     g = geometry
     length = float(np.sum(g.element_length))
@@ -293,7 +299,7 @@ def damping_coefficients(geometry: StringGeometry, damping: BeamDamping) -> np.n
     w_torsion = np.pi * c_torsion / (2.0 * length)
     w_bend = 2.0 * np.pi * damping.bending_frequency
     b_bend = 2.0 * damping.bending_ratio / w_bend
-    return np.array([2.0 * damping.axial_ratio / w_axial, b_bend, b_bend,
+    return np.array([2.0 * damping.axial_ratio / w_axial, 0.0, 0.0,
                      2.0 * damping.torsional_ratio / w_torsion, b_bend, b_bend])
 
 
@@ -637,11 +643,13 @@ class BeamStringModel:
         section damping)."""
         return self.body_contact is not None or self.section_damping is not None
 
-    def _pair_results(self, xi, xj, rot_i, rot_j, vi, vj, wi, wj, elements):
+    def _pair_results(self, xi, xj, rot_i, rot_j, vi, vj, wi, wj, elements, *,
+                      damping: bool = True):
         """Generalized loads of the element-coupled terms on both nodes of element rows.
 
         Returns ``(g_i, g_j, body)``: global forces and body-frame moments, shape (m, 6) each,
-        and the :class:`BodyContactResult` (or None).
+        and the :class:`BodyContactResult` (or None).  ``damping=False`` leaves out the
+        section damping (its Jacobian is analytic).
         """
         rows = xi.shape[0]
         load_i = np.zeros((rows, 6))
@@ -656,7 +664,7 @@ class BeamStringModel:
                 prescribed_rotation_rate=None if slip is None else slip[1])
             load_i += body.load_i
             load_j += body.load_j
-        if self.section_damping is not None:
+        if damping and self.section_damping is not None:
             damp_i, damp_j = self.section_damping.pair_loads(xi, xj, rot_i, rot_j, vi, vj, wi,
                                                              wj, elements)
             load_i += damp_i
@@ -666,8 +674,8 @@ class BeamStringModel:
         load_j[:, 3:] = np.einsum("nji,nj->ni", rot_j, load_j[:, 3:])
         return load_i, load_j, body
 
-    def _pair_rows(self, q_pair, qt_pair, elements):
-        """:meth:`_pair_results` for rows of stacked node-pair coordinates, shape (m, 12)."""
+    def _pair_frames(self, q_pair, elements):
+        """Node positions and rotation matrices of rows of node-pair coordinates."""
         first = np.asarray(elements)
         qi, qj = q_pair[:, :6], q_pair[:, 6:]
         xi = np.take(self.reference_position, first, axis=0) + qi[:, :3]
@@ -679,10 +687,16 @@ class BeamStringModel:
         else:
             rot_i = rotation_matrices(qi[:, 3:])
             rot_j = rotation_matrices(qj[:, 3:])
+        return xi, xj, rot_i, rot_j
+
+    def _pair_rows(self, q_pair, qt_pair, elements, *, damping: bool = True):
+        """:meth:`_pair_results` for rows of stacked node-pair coordinates, shape (m, 12)."""
+        first = np.asarray(elements)
+        xi, xj, rot_i, rot_j = self._pair_frames(q_pair, first)
         wi = np.einsum("nij,nj->ni", rot_i, qt_pair[:, 3:6])
         wj = np.einsum("nij,nj->ni", rot_j, qt_pair[:, 9:12])
         return self._pair_results(xi, xj, rot_i, rot_j, qt_pair[:, :3], qt_pair[:, 6:9], wi, wj,
-                                  first)
+                                  first, damping=damping)
 
     # ------------------------------------------------------------------ set-points
     def theta_setpoint(self, t):
@@ -940,10 +954,14 @@ class BeamStringModel:
     def _coupled_jacobian_blocks(self, t, q, qt, factor_q, factor_qt):
         """``f_q dg/dq + f_qt dg/dqt`` of the element-coupled loads ``g``, where they act.
 
-        The same directional differences as :meth:`_combined_jacobian_blocks`, over the 12
-        coordinates of each element's node pair, stacked into one evaluation; only the
-        elements whose pipe body touches (or is within a micrometre of) the wall are
-        differentiated, the others' loads being zero around the state.
+        Pipe-body contact: the same directional differences as
+        :meth:`_combined_jacobian_blocks`, over the 12 coordinates of each element's node
+        pair, stacked into one evaluation; only the elements whose pipe body touches (or is
+        within a micrometre of) the wall are differentiated, the others' loads being zero
+        around the state.  Section damping: ``f_qt`` times its exact velocity derivative
+        (:meth:`SectionDamping.velocity_jacobian`) for every element; its derivative by the
+        coordinates (of order ``D |w|`` against ``f_qt D``, a few per cent at 10-20 ms steps)
+        is left out, which modified Newton tolerates.
 
         Returns
         -------
@@ -961,14 +979,19 @@ class BeamStringModel:
         qt = np.asarray(qt, dtype=float).reshape(nn, 6)
         q_pair = np.concatenate([q[:-1], q[1:]], axis=1)
         qt_pair = np.concatenate([qt[:-1], qt[1:]], axis=1)
-        load_i, load_j, body = self._pair_rows(q_pair, qt_pair, self._all_nodes[:-1])
-        if self.section_damping is not None:
-            active = self._all_nodes[:-1]
-        else:
-            active = np.flatnonzero(body.state.penetration > -_ACTIVE_GAP)
+        elements = self._all_nodes[:-1]
+        damping = None
+        if self.section_damping is not None and fqt != 0.0:
+            # linear in the velocities: exact and cheap (SectionDamping.velocity_jacobian)
+            damping = float(factor_qt) * self.section_damping.velocity_jacobian(
+                *self._pair_frames(q_pair, elements))
+        if self.body_contact is None:
+            return (elements, damping) if damping is not None else empty
+        load_i, load_j, body = self._pair_rows(q_pair, qt_pair, elements, damping=False)
+        active = np.flatnonzero(body.state.penetration > -_ACTIVE_GAP)
         count = active.size
         if count == 0:
-            return empty
+            return (elements, damping) if damping is not None else empty
         steps = np.empty(12)
         for k in range(12):
             kind = (k % 6) // 3
@@ -982,10 +1005,15 @@ class BeamStringModel:
             stacked_q[k, :, k] += steps[k] * float(factor_q)
             stacked_qt[k, :, k] += steps[k] * float(factor_qt)
         pert_i, pert_j, _ = self._pair_rows(stacked_q.reshape(-1, 12),
-                                            stacked_qt.reshape(-1, 12), np.tile(active, 12))
+                                            stacked_qt.reshape(-1, 12), np.tile(active, 12),
+                                            damping=False)
         perturbed = np.concatenate([pert_i, pert_j], axis=1).reshape(12, count, 12)
         perturbed -= np.concatenate([load_i[active], load_j[active]], axis=1)
-        return active, np.transpose(perturbed, (1, 2, 0)) / steps
+        blocks = np.transpose(perturbed, (1, 2, 0)) / steps
+        if damping is None:
+            return active, blocks
+        damping[active] += blocks
+        return elements, damping
 
     def _coupled_triplets(self, elements, blocks) -> np.ndarray:
         """``(row, column, -value)`` triplets of coupled Jacobian blocks, shape (144 k, 3)."""

@@ -134,9 +134,8 @@ class BeamSimulationModel:
         Initial hole-bottom md [m]; None: off bottom.
     damping : StringDamping, optional
         Axial and torsional modal ratios and axial/torsional fluid drag, as for the lumped
-        string.  The modal ratios (and ``bending_ratio``) act as section damping with
-        ``section_damping=True``; otherwise the damping that acts is the fluid drag and the
-        integrator's numerical damping (exudyn 1.13.6's beam ignores its section damping).
+        string.  The modal ratios (and ``bending_ratio``) act as section damping (default
+        ``section_damping=True``; exudyn 1.13.6's beam ignores its own section damping).
     fluid : FluidField, optional
     buoyancy : {"factor"}
         The beam carries the effective tension (buoyancy-factor form) only.
@@ -154,9 +153,9 @@ class BeamSimulationModel:
         ``wall_stiffness`` and ``wall_damping``).
     section_damping : bool
         Let the modal ratios act as strain-rate section damping
-        (:mod:`exudrill.string.section_damping`); off by default because the static start
-        does not hold its steady loads (measured on the friction-test well sliding at
-        0.2 m/s: a 3.4 kN hook-load and 0.5 rpm bit-speed transient; docs/beam_string.md).
+        (:mod:`exudrill.string.section_damping`; axial, torsion and bending, not shear).  On
+        by default, so that the ratios act as they do on the lumped string; False leaves the
+        fluid drag and the integrator's numerical damping.
     imbalances : sequence of Imbalance or mappings, optional
         Mass imbalances (``node``, ``mass`` [kg], ``eccentricity`` [m], ``phase`` [rad]).
     reference : {"straight", "curved"}
@@ -179,7 +178,7 @@ class BeamSimulationModel:
                  bending_ratio: float = 0.02, bending_frequency: float = 1.0,
                  fluid_lateral: float = 50.0, wall_stiffness: float = 1.0e6,
                  wall_damping: float = 0.2, body_contact: bool = False,
-                 section_damping: bool = False, imbalances=(),
+                 section_damping: bool = True, imbalances=(),
                  reference: str = "straight", static_steps: int = 20):
         if not isinstance(geometry, StringGeometry):
             raise ModelError("geometry must be a StringGeometry")

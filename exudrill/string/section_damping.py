@@ -198,6 +198,50 @@ class SectionDamping:
         load_j = np.concatenate([-force, couple - moment], axis=1)
         return load_i, load_j
 
+    def velocity_jacobian(self, xi, xj, rot_i, rot_j, elements=slice(None)) -> np.ndarray:
+        """Derivative of the node loads (4) by the node velocities, in node coordinates.
+
+        The loads are linear in the velocities: with ``u = (v_i, w_i, v_j, w_j)`` (global)
+        the strain rates (2)-(3) are ``(Gamma_dot, K_dot) = B_u u / L``,
+
+            B_u = R_m^T [[-I, [dx]x/2, I, [dx]x/2],
+                         [ 0,  -I,     0,  I     ]],
+
+        and (4) is ``-B_u^T D B_u u / L`` (its power is ``-P``).  In the coordinates of a
+        ``NodeRigidBodyRotVecLG`` (angular velocity and moment in the node frame,
+        ``w = R w_body``) ``B = B_u diag(I, R_i, I, R_j)`` and the Jacobian is
+        ``-B^T D B / L``.  The frames and ``dx`` are held fixed: the derivative by the
+        coordinates (of order ``D |w|``) is left out, a modified-Newton approximation.
+
+        Parameters are those of :meth:`pair_loads` without the velocities.
+
+        Returns
+        -------
+        numpy.ndarray, shape (m, 12, 12)
+            Rows: force, node-frame moment on node i, then j; columns: the velocity
+            coordinates ``(v_i, w_body_i, v_j, w_body_j)`` [N s/m, N s, N m s].
+        """
+        length, d = self._rows(elements)
+        xi = np.asarray(xi, dtype=float)
+        rot_i = np.asarray(rot_i, dtype=float)
+        rot_j = np.asarray(rot_j, dtype=float)
+        if length.shape[0] != xi.shape[0]:
+            raise ValueError(f"{xi.shape[0]} rows but {length.shape[0]} elements selected")
+        frame_t = np.swapaxes(mean_frames(rot_i, rot_j), 1, 2)
+        dx = np.asarray(xj, dtype=float) - xi
+        half_skew = np.zeros((xi.shape[0], 3, 3))
+        half_skew[:, 0, 1], half_skew[:, 0, 2] = -0.5 * dx[:, 2], 0.5 * dx[:, 1]
+        half_skew[:, 1, 0], half_skew[:, 1, 2] = 0.5 * dx[:, 2], -0.5 * dx[:, 0]
+        half_skew[:, 2, 0], half_skew[:, 2, 1] = -0.5 * dx[:, 1], 0.5 * dx[:, 0]
+        b = np.zeros((xi.shape[0], 6, 12))
+        b[:, :3, 0:3] = -frame_t
+        b[:, :3, 3:6] = frame_t @ half_skew @ rot_i
+        b[:, :3, 6:9] = frame_t
+        b[:, :3, 9:12] = frame_t @ half_skew @ rot_j
+        b[:, 3:, 3:6] = -frame_t @ rot_i
+        b[:, 3:, 9:12] = frame_t @ rot_j
+        return -np.einsum("mki,mk,mkj->mij", b, d, b) / length[:, None, None]
+
     def dissipation(self, xi, xj, rot_i, rot_j, vi, vj, wi, wj, elements=slice(None)):
         """Dissipated power per element row, ``L (N . Gamma_dot + M . K_dot)`` [W], shape (m,).
 

@@ -16,6 +16,12 @@ name to ``STRING_MODELS_UNDER_TEST``:
 5. a string twisted against friction and at rest unwinds when pulled axially (seed sec.
    2.3.4) -- and does not with decoupled (per-coordinate) friction.
 The independent scipy reference (check 6) is in ``test_lumped_reference.py``.
+
+The 3-D beam string runs checks 4 and 5 here (parametrised with ``"beam"``, the slower cases
+marked slow; its check 5 with 25 m elements, as the beam's static start takes at most 30 m);
+its checks 1-3 are in
+``tests/integration/test_simulation_beam.py``, ``test_beam_dynamics.py`` and
+``test_beam_energy.py``.
 """
 
 import math
@@ -238,7 +244,9 @@ def stick_slip_period_estimate(geometry, static_torque, dynamic_ratio, speed):
     return stick + slip, (2 * f - 1) * tau[0], tau[0]
 
 
-@pytest.mark.parametrize("dynamic_ratio", [0.65, 1.0])
+@pytest.mark.parametrize("model_name, dynamic_ratio", [
+    ("lumped", 0.65), ("lumped", 1.0), ("beam", 0.65),
+    pytest.param("beam", 1.0, marks=pytest.mark.slow)])
 def test_stick_slip_off_bottom(model_name, dynamic_ratio):
     geometry = _stick_slip_geometry()
     speed = 2 * math.pi  # 60 rpm
@@ -269,10 +277,13 @@ def test_stick_slip_off_bottom(model_name, dynamic_ratio):
 
 
 # --- check 5 ---------------------------------------------------------------------------------
-@pytest.mark.parametrize("law", ["elliptic", "decoupled"])
+@pytest.mark.parametrize("model_name, law", [
+    ("lumped", "elliptic"), ("lumped", "decoupled"), ("beam", "elliptic"),
+    pytest.param("beam", "decoupled", marks=pytest.mark.slow)])
 def test_twisted_string_unwinds_when_pulled(model_name, law):
+    element = 25.0 if model_name == "beam" else 50.0
     geometry = planar_geometry([UniformSection(2300.0, **PIPE),
-                                UniformSection(200.0, **COLLAR, name="collar")], 50.0,
+                                UniformSection(200.0, **COLLAR, name="collar")], element,
                                build_rate=math.radians(60.0) / 2500.0, friction=0.3)
     scenario = Scenario(steps=(Rotate(speed=2 * math.pi, ramp=2.0, at=0.0),
                                StopRotation(ramp=2.0, at=15.0),

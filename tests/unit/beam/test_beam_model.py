@@ -45,7 +45,8 @@ def test_section_matrices_and_damping():
                                                bending_frequency=2.0))
     c_axial = np.sqrt(207e9 / 7850.0)
     assert beta[0] == pytest.approx(2 * 0.02 / (np.pi * c_axial / 200.0))
-    assert beta[4] == pytest.approx(2 * 0.05 / (4.0 * np.pi))
+    assert beta[4] == beta[5] == pytest.approx(2 * 0.05 / (4.0 * np.pi))
+    assert beta[1] == beta[2] == 0.0  # no shear damping (damping_coefficients)
     with pytest.raises(ConfigError):
         BeamDamping(axial_ratio=-0.1)
     with pytest.raises(ConfigError):

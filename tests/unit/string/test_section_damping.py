@@ -178,4 +178,31 @@ def test_from_geometry_is_beta_times_the_section_stiffness():
     np.testing.assert_allclose(m.damping_matrix,
                                beta[None, :] * section_matrices(geometry)[0], rtol=1e-14)
     np.testing.assert_allclose(m.element_length, geometry.element_length, rtol=1e-14)
-    assert np.all(m.damping_matrix > 0.0)
+    assert np.all(m.damping_matrix[:, [0, 3, 4, 5]] > 0.0)
+    assert np.all(m.damping_matrix[:, 1:3] == 0.0)  # shear is not damped
+
+
+def test_velocity_jacobian_is_the_exact_derivative_in_node_coordinates():
+    """The loads are linear in the velocities: the analytic Jacobian times node-frame velocity
+    coordinates reproduces the loads (moments in the node frames) to round-off, and it is
+    symmetric negative semi-definite (damping)."""
+    xi, xj, rot_i, rot_j = random_state()
+    rng = np.random.default_rng(4)
+    coords = rng.normal(size=(N_EL, 12))  # (v_i, w_body_i, v_j, w_body_j)
+    wi = np.einsum("mij,mj->mi", rot_i, coords[:, 3:6])
+    wj = np.einsum("mij,mj->mi", rot_j, coords[:, 9:12])
+    load_i, load_j = model().pair_loads(xi, xj, rot_i, rot_j, coords[:, :3], coords[:, 6:9],
+                                        wi, wj)
+    expected = np.concatenate([load_i[:, :3], np.einsum("mji,mj->mi", rot_i, load_i[:, 3:]),
+                               load_j[:, :3], np.einsum("mji,mj->mi", rot_j, load_j[:, 3:])],
+                              axis=1)
+    jacobian = model().velocity_jacobian(xi, xj, rot_i, rot_j)
+    np.testing.assert_allclose(np.einsum("mij,mj->mi", jacobian, coords), expected,
+                               rtol=1e-10, atol=1e-10 * np.abs(expected).max())
+    np.testing.assert_allclose(jacobian, np.swapaxes(jacobian, 1, 2),
+                               atol=1e-10 * np.abs(jacobian).max())
+    assert np.all(np.linalg.eigvalsh(jacobian) <= 1e-6 * np.abs(jacobian).max())
+    rows = np.array([3, 0, 3])  # gathered rows use their own elements' damping
+    np.testing.assert_allclose(
+        model().velocity_jacobian(xi[rows], xj[rows], rot_i[rows], rot_j[rows], rows),
+        jacobian[rows], rtol=1e-12)
