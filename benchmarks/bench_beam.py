@@ -30,7 +30,7 @@ Tables:
    (and by 0.02 rpm before), so the whole-run maximum measures that, not the step.
 
 Run:  python benchmarks/bench_beam.py [--quick] [--elements 50 100 300] [--steps 0.01 0.02]
-      [--time 10] [--no-reference] [--reference-step 0.00125] [--section-damping]
+      [--time 10] [--no-reference] [--reference-step 0.00125] [--no-section-damping]
       [--body-contact]
 Timings on a shared machine vary by +-20 %; reproduce before relying on a figure.
 """
@@ -78,8 +78,8 @@ _TIMERS = ("ODE2RHS", "totalJacobian", "massMatrix", "factorization", "newtonInc
            "python", "total")
 
 
-#: Model switches of the runs (``--section-damping``, ``--body-contact``).
-MODEL_OPTIONS = {"section_damping": False, "body_contact": False}  # the model defaults
+#: Model switches of the runs (``--no-section-damping``, ``--body-contact``).
+MODEL_OPTIONS = {"section_damping": True, "body_contact": False}  # the facade defaults
 
 
 def run_case(elements, end_time, step, **settings):
@@ -195,13 +195,13 @@ def main(argv=None):
     parser.add_argument("--reference-step", type=float, default=1.25e-3)
     parser.add_argument("--no-reference", action="store_true",
                         help="skip the reference run and the accuracy table")
-    parser.add_argument("--section-damping", action="store_true",
-                        help="add the strain-rate section damping (off by default, as in the "
-                        "model)")
+    parser.add_argument("--no-section-damping", action="store_true",
+                        help="leave out the strain-rate section damping (on by default, as in "
+                        "the Simulation facade)")
     parser.add_argument("--body-contact", action="store_true",
                         help="add the pipe-body contact at the element mid-points")
     args = parser.parse_args(argv)
-    MODEL_OPTIONS.update(section_damping=args.section_damping,
+    MODEL_OPTIONS.update(section_damping=not args.no_section_damping,
                          body_contact=args.body_contact)
     print(f"model options: {MODEL_OPTIONS}")
     end_time = args.time or (3.0 if args.quick else 10.0)
