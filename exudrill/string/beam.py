@@ -1222,6 +1222,14 @@ class BeamStringSystem:
         # array is refilled (a scipy matrix per call cost ~0.2 ms of checks at 300 elements)
         rows = np.repeat(np.arange(size), 6)
         triplets = np.column_stack([rows, model._jac_cols, np.zeros(rows.size)]).astype(float)
+        # with section damping every element has a coupled block: a fixed pattern, so one
+        # array holds both (vstack and the triplet indices cost ~1.5 ms per call at 300 el.)
+        all_elements = model._all_nodes[:-1]
+        combined = None
+        if model.section_damping is not None:
+            pattern = model._coupled_triplets(all_elements, np.zeros((nn - 1, 12, 12)))
+            combined = np.vstack([triplets, pattern])
+            coupled_values = combined[triplets.shape[0]:, 2].reshape(nn - 1, 12, 12)
 
         def force(mbs_, t, item, q, q_t):
             out = model.generalized_force(t, q, q_t)
@@ -1239,12 +1247,18 @@ class BeamStringSystem:
             base = (cached[3] if cached is not None and cached[0] == t and cached[1] == q
                     and cached[2] == q_t else None)
             blocks = model._combined_jacobian_blocks(t, q, q_t, f_q, f_qt, base)
-            np.negative(blocks.reshape(-1), out=triplets[:, 2])
             elements, pair_blocks = model._coupled_jacobian_blocks(t, q, q_t, f_q, f_qt)
             # Exudyn sums repeated triplets; the element blocks lie inside the beams' own
             # pattern, so the sparsity of the system matrix does not change
-            values = (triplets if not elements.size else
-                      np.vstack([triplets, model._coupled_triplets(elements, pair_blocks)]))
+            if combined is not None and elements.size == nn - 1:
+                np.negative(blocks.reshape(-1), out=combined[:triplets.shape[0], 2])
+                np.negative(pair_blocks, out=coupled_values)
+                values = combined
+            else:
+                np.negative(blocks.reshape(-1), out=triplets[:, 2])
+                values = (triplets if not elements.size else
+                          np.vstack([triplets,
+                                     model._coupled_triplets(elements, pair_blocks)]))
             self._jacobian.SetWithSparseMatrix(values, size, size, useDenseMatrix=False)
             model.timers.jacobian += time.perf_counter() - start
             model.timers.jacobian_calls += 1

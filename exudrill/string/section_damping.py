@@ -240,7 +240,8 @@ class SectionDamping:
         b[:, :3, 9:12] = frame_t @ half_skew @ rot_j
         b[:, 3:, 3:6] = -frame_t @ rot_i
         b[:, 3:, 9:12] = frame_t @ rot_j
-        return -np.einsum("mki,mk,mkj->mij", b, d, b) / length[:, None, None]
+        # batched matmul: a three-operand einsum was 7x slower
+        return -(np.swapaxes(b, 1, 2) @ (d[:, :, None] * b)) / length[:, None, None]
 
     def dissipation(self, xi, xj, rot_i, rot_j, vi, vj, wi, wj, elements=slice(None)):
         """Dissipated power per element row, ``L (N . Gamma_dot + M . K_dot)`` [W], shape (m,).

@@ -356,3 +356,39 @@ def test_static_friction_loads_include_the_body_contacts():
                 + np.cross(body.position, friction_at_mid).sum(axis=0))
     moment = (np.cross(x, loads[:, :3]) + loads[:, 3:]).sum(axis=0)
     assert np.allclose(moment, expected, rtol=0.0, atol=1e-6 * np.max(np.abs(expected)))
+
+
+def test_section_damping_jacobian_and_callbacks_with_body_contact():
+    """With section damping (and pipe-body contact) the velocity part of the Jacobian matches
+    central differences of the node forces (the damping loads are linear in the velocities,
+    their velocity blocks are exact), and the Exudyn callback's fixed-pattern triplets give
+    the model's Jacobian."""
+    g = _inclined_geometry()
+    model = BeamStringModel(g, body_contact=True, section_damping=True,
+                            damping=BeamDamping(axial_ratio=0.05, torsional_ratio=0.05,
+                                                bending_ratio=0.05))
+    assert model.section_damping is not None
+    q = _bowed_state(model, model.contact.clearance(g.node_md)[0] - 1e-3)
+    rng = np.random.default_rng(12)
+    qt = rng.normal(0.0, 0.05, q.shape)
+    qt[:, 3] += 3.0
+    model.state.speed_setpoint = 3.0
+    _touching(model, q)
+    dense = model.jacobian_matrix(0.3, q, qt, 0.0, 1.0).toarray()
+    reference = _central_jacobian(model, 0.3, q, qt, 0.0, 1.0)
+    undamped = BeamStringModel(g, body_contact=True, damping=NO_SECTION_DAMPING)
+    undamped.state.speed_setpoint = 3.0
+    damping_part = reference - _central_jacobian(undamped, 0.3, q, qt, 0.0, 1.0)
+    assert np.max(np.abs(damping_part)) > 0.1 * np.max(np.abs(reference))  # not vacuous
+    assert np.max(np.abs(dense - reference)) < 1e-4 * np.max(np.abs(reference))
+    _, system = build(model)
+    force, jacobian = system._user_functions
+    flat_q, flat_qt = q.reshape(-1), qt.reshape(-1)
+    f = np.asarray(force(system.mbs, 0.3, 0, list(flat_q), list(flat_qt)))
+    assert np.array_equal(f, model.generalized_force(0.3, flat_q, flat_qt))
+    for factors in ((3.9e-5, 7.5e-3), (0.0, 1.0)):
+        via_exudyn = jacobian(system.mbs, 0.3, 0, list(flat_q), list(flat_qt),
+                              *factors).Convert2DenseMatrix()
+        expected = model.jacobian_matrix(0.3, flat_q, flat_qt, *factors).toarray()
+        assert np.allclose(via_exudyn, expected, rtol=0.0,
+                           atol=1e-9 * np.max(np.abs(expected)))
