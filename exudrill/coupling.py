@@ -69,7 +69,9 @@ Budgets (:class:`EnergyBudget`, hydraulic mass)
     mechanical energy balance integrates, by the trapezoidal rule over the accepted string steps,
     the power of every generalized force of the lumped model (computed independently of its
     force function): top-drive motor, hook line, gravity and buoyancy, wall friction, bit-rock,
-    fluid loads, and the damping; kinetic plus elastic energy must equal their work.
+    fluid loads, and the damping; kinetic plus elastic energy must equal their work.  For the
+    beam string, :class:`BeamCouplingBudget` does the same on the terms of
+    :func:`exudrill.string.beam_energy.coupling_powers`.
 
 References
 ----------
@@ -103,6 +105,7 @@ from .hydraulics.recorder import PROFILES as HYDRAULIC_PROFILES
 from .hydraulics.recorder import SERIES as HYDRAULIC_SERIES
 from .hydraulics.transient import HydraulicsModel, HydraulicsOptions
 from .results import Results, ResultsRecorder
+from .string import beam_energy as _beam_energy
 
 GRAVITY = 9.80665  # m/s^2, standard gravity (as the string and hydraulics models)
 
@@ -927,6 +930,59 @@ class EnergyBudget:
                 "residual": change - total, "relative_residual": (change - total) / scale}
 
 
+class BeamCouplingBudget(EnergyBudget):
+    """Mechanical energy balance of the 3-D beam string, integrated over the accepted steps.
+
+    The same bookkeeping as :class:`EnergyBudget` (trapezoidal rule over the accepted steps,
+    the same summary) on the powers of :func:`exudrill.string.beam_energy.coupling_powers`,
+    each written from the node states independently of the beam's force function:
+    ``E = T + U + V_c`` (kinetic energy with Exudyn's consistent mass, SE(3) strain energy,
+    wall-spring potential) changes by the work of the lumped budget's terms -- ``motor``,
+    ``hook`` (drill line, its damper included, as in the lumped budget), ``gravity`` (buoyed
+    weights times the vertical node velocities, a power because the coupler rewrites the
+    densities at every exchange), ``friction``, ``bit``, ``fluid``, ``damping`` (section and
+    viscous fluid drag) -- and of the beam-only ``wall`` (dashpot), ``imbalance`` and
+    ``mass_matrix`` (the element's spurious ``1/2 q'^T dM/dt q'``).
+
+    The integrator's numerical dissipation (generalized-alpha, spectral radius <= 0.6 for the
+    beam; Chung & Hulbert 1993, Arnold & Brüls 2007) is not a term: it is part of the
+    residual ``Delta E - sum W`` (it would make it negative), which therefore bounds it,
+    together with the ``O(dt^2)`` error of the trapezoidal rule on the powers.  Measured on a
+    1200 m string spinning up on bottom with the pumps on (42 nodes, 10 ms steps,
+    tests/integration/test_coupling_energy_beam.py): +22.7 J, 1.4e-4 of the summed |work|
+    (5.8 J at 5 ms; spectral radius 0.6 / 0 change it by 5 J).  It costs about 2 ms per step
+    on 42 nodes (half the run's time again).
+
+    Raises
+    ------
+    ConfigError
+        Pipe-body contact (``string_options.body_contact``): its contact between the nodes
+        has no written-out energy (key ``energy_budget``).
+
+    References
+    ----------
+    Chung, J., Hulbert, G.M. (1993). A time integration algorithm for structural dynamics with
+        improved numerical dissipation: the generalized-alpha method. J. Appl. Mech. 60,
+        371-375.
+    Arnold, M., Brüls, O. (2007). Convergence of the generalized-alpha scheme for constrained
+        mechanical systems. Multibody Syst. Dyn. 18, 185-202.
+    """
+
+    TERMS = _beam_energy.COUPLING_TERMS
+
+    def __init__(self, simulation):
+        beam = simulation.model.beam
+        if beam.body_contact is not None:
+            raise ConfigError("the beam energy budget does not cover the pipe-body contact "
+                              "between the nodes (string_options.body_contact): switch "
+                              "energy_budget or body_contact off", key="energy_budget")
+        super().__init__(simulation)
+        self.beam = beam
+
+    def _powers(self, t, q, qt):
+        return _beam_energy.coupling_powers(self.beam, t, q, qt)
+
+
 # -- the coupled simulation -----------------------------------------------------------------------
 class CoupledSimulation:
     """A string simulation coupled with the circulation hydraulics.
@@ -952,11 +1008,15 @@ class CoupledSimulation:
         self.end_time = end_time
         self.metadata = dict(metadata or {})
         self.coupler = Coupler(simulation, self.hydraulics, self.options)
-        if self.options.energy_budget and simulation.options.string_model != "lumped":
-            raise ConfigError("the mechanical energy budget is written for the lumped string; "
-                              "switch energy_budget off for the "
-                              f"{simulation.options.string_model!r} model", key="energy_budget")
-        self.budget = EnergyBudget(simulation) if self.options.energy_budget else None
+        self.budget = None
+        if self.options.energy_budget:
+            budgets = {"lumped": EnergyBudget, "beam": BeamCouplingBudget}
+            string_model = simulation.options.string_model
+            if string_model not in budgets:
+                raise ConfigError(f"the mechanical energy budget is written for the "
+                                  f"{' and '.join(budgets)} strings; switch energy_budget off "
+                                  f"for the {string_model!r} model", key="energy_budget")
+            self.budget = budgets[string_model](simulation)
         #: The coupling Courant number (set by :meth:`from_case`).
         self.courant: CourantCheck | None = None
         #: The case, its options and models (well, string, mud, second mud) when built by

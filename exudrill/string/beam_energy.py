@@ -664,3 +664,88 @@ class BeamEnergyBudget:
         """``E(t) + W_dissipated(t) - W_sources(t) - E(0)`` at every record [J]."""
         return (np.asarray(self.energy) + np.asarray(self.dissipated)
                 - np.asarray(self.source_work) - self.energy[0])
+
+
+# ------------------------------------------------------------------------------ coupled runs
+#: Terms of :func:`coupling_powers`: the lumped budget's (``exudrill.coupling.EnergyBudget``)
+#: first, then the beam-only ones.
+COUPLING_TERMS = ("motor", "hook", "gravity", "friction", "bit", "fluid", "damping",
+                  "wall", "imbalance", "mass_matrix")
+
+
+def coupling_unaccounted(model) -> tuple:
+    """Loads of the model that :func:`coupling_powers` does not cover (empty: complete).
+
+    :func:`unaccounted_terms` less the load ramp (gravity is a power here, so a ramp is
+    allowed), plus the loads the coupled facade never leaves set but a user might: point
+    loads and moments, the prescribed bit force and the static start's holding loads (their
+    power is not among the terms).
+    """
+    terms = [name for name in unaccounted_terms(model) if name != "ramp_time"]
+    if np.any(model.point_loads):
+        terms.append("point_loads")
+    if np.any(model.point_moments):
+        terms.append("point_moments")
+    if model.bit_force:
+        terms.append("bit_force")
+    if np.any(model.holding_loads):
+        terms.append("holding_loads")
+    return tuple(terms)
+
+
+def coupling_powers(model, t, q, qt) -> tuple[dict, float]:
+    """Powers of the coupled run's terms [W] and the energy ``T + U + V_c`` [J].
+
+    The split for a coupled run (``exudrill.coupling.BeamCouplingBudget``), where the
+    hydraulics rewrites the mud densities -- and with them the node weights -- at every
+    exchange: gravity and buoyancy are a power ``sum_n f w_n v_n,z`` (``f`` the load ramp;
+    ``w_n`` the buoyed weight, block included, positive down in north-east-down), not the
+    potential :func:`load_potential`, which would jump at every update.  The energy is the
+    kinetic, strain and wall-spring energy (the wall's elastic normal force is conservative,
+    its dashpot is the ``wall`` power).
+
+    Terms, in the lumped budget's names where they correspond (``exudrill.coupling.
+    EnergyBudget``): ``motor``, ``hook`` (the whole drill-line force, its damper included, as
+    the lumped budget counts it), ``gravity``, ``friction`` (minus the wall-friction
+    dissipation), ``bit`` (bit-rock contact, bit law and prescribed bit torque), ``fluid``
+    (the hydraulics' drags and bit pressure force), ``damping`` (minus the section and viscous
+    fluid-drag dissipation: the lumped budget's structural and fluid damping, line damper
+    excluded); beam-only: ``wall`` (minus the dashpot and the clip at ``N = 0``),
+    ``imbalance`` (mass imbalances) and ``mass_matrix`` (:func:`mass_matrix_power`, the
+    element's spurious source).
+
+    Parameters
+    ----------
+    model : BeamStringModel
+    t : float
+        Time [s].
+    q, qt : array_like
+        Node coordinates and velocities in Exudyn's layout (module docstring).
+
+    Returns
+    -------
+    powers : dict
+        Power of each :data:`COUPLING_TERMS` entry [W], positive into the string.
+    energy : float
+        ``T + U + V_c`` [J].
+
+    Raises
+    ------
+    ModelError
+        If the model has loads the split does not cover (:func:`coupling_unaccounted`).
+    """
+    missing = coupling_unaccounted(model)
+    if missing:
+        raise ModelError(f"the coupled beam energy budget does not cover: {', '.join(missing)}")
+    q6, qt6 = _states(model, q, qt)
+    loss = dissipation(model, q6, qt6)
+    gain = source_power(model, t, q6, qt6)
+    factor = model.load_factor(t)
+    gravity = factor * float(model.node_weight() @ qt6[:, 2])
+    powers = {"motor": gain.motor, "hook": gain.hook, "gravity": gravity,
+              "friction": -loss.friction, "bit": gain.bit, "fluid": gain.fluid,
+              "damping": -(loss.section + loss.fluid), "wall": -loss.contact,
+              "imbalance": gain.imbalance, "mass_matrix": mass_matrix_power(model, q6, qt6)}
+    energy = (kinetic_energy(model, q6, qt6) + strain_energy(model, q6)
+              + contact_potential(model, q6))
+    return powers, energy
