@@ -398,8 +398,19 @@ def contact_potential(model, q) -> float:
 
 
 # ------------------------------------------------------------------------------ powers
+class _PowerTerms:
+    """Named power terms [W] with their sum."""
+
+    @property
+    def total(self) -> float:
+        return float(sum(asdict(self).values()))
+
+    def as_dict(self) -> dict:
+        return asdict(self)
+
+
 @dataclass(frozen=True)
-class Dissipation:
+class Dissipation(_PowerTerms):
     """Dissipated power by mechanism [W] (each >= 0 for the laws of the model)."""
 
     section: float = 0.0
@@ -407,16 +418,9 @@ class Dissipation:
     contact: float = 0.0
     friction: float = 0.0
 
-    @property
-    def total(self) -> float:
-        return self.section + self.fluid + self.contact + self.friction
-
-    def as_dict(self) -> dict:
-        return asdict(self)
-
 
 @dataclass(frozen=True)
-class SourcePower:
+class SourcePower(_PowerTerms):
     """Power of the loads that are neither potential nor dissipative [W] (into the string)."""
 
     motor: float = 0.0
@@ -426,14 +430,6 @@ class SourcePower:
     imbalance: float = 0.0
     moments: float = 0.0
     holding: float = 0.0
-
-    @property
-    def total(self) -> float:
-        return (self.motor + self.hook + self.bit + self.fluid + self.imbalance + self.moments
-                + self.holding)
-
-    def as_dict(self) -> dict:
-        return asdict(self)
 
 
 def section_damping_power(model, q, qt) -> float:
