@@ -61,7 +61,7 @@ Johancsik, C.A., Friesen, D.B., Dawson, R. (1984). Torque and drag in directiona
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -112,6 +112,8 @@ class StiffStringResult:
         Wall-clock seconds of the static solve.
     iterations : int
         Friction updates of the staggered solve.
+    system : BeamStringSystem
+        The solved Exudyn system (e.g. for :func:`exudrill.viz3d.beam_string_picture`).
     """
 
     mode: str
@@ -129,6 +131,7 @@ class StiffStringResult:
     tob: float
     solve_time: float
     iterations: int = 0
+    system: object = field(default=None, repr=False, compare=False)
 
     @property
     def body_side_force(self) -> np.ndarray:
@@ -315,7 +318,7 @@ def stiff_string(geometry: StringGeometry, mode: str, *, mud_density_outside: fl
         torque=torque, bending_moment=profiles.bending_moment,
         side_force=profiles.side_force, side_force_per_length=profiles.side_force_per_length,
         profiles=profiles, wob=float(wob), tob=float(tob), solve_time=elapsed,
-        iterations=iterations)
+        iterations=iterations, system=system)
 
 
 def integrated_torque(model: BeamStringModel, profiles, tob: float):
