@@ -4,7 +4,9 @@ Slow validation cases carry ``@pytest.mark.slow``; they are skipped unless ``--r
 given or ``EXUDRILL_RUN_SLOW=1`` is set.  CI runs the fast representative subset.
 """
 
+import importlib.util
 import os
+from pathlib import Path
 
 import matplotlib
 import pytest
@@ -24,3 +26,18 @@ def pytest_collection_modifyitems(config, items):
     for item in items:
         if "slow" in item.keywords:
             item.add_marker(skip_slow)
+
+
+@pytest.fixture(scope="session")
+def load_example():
+    """``load_example("custom_component/shock_sub.py")``: a script of ``examples/`` as a module."""
+    root = Path(__file__).resolve().parents[1] / "examples"
+
+    def load(relative_path):
+        path = root / relative_path
+        spec = importlib.util.spec_from_file_location(f"example_{path.stem}", path)
+        module = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(module)
+        return module
+
+    return load

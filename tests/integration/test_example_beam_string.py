@@ -1,21 +1,12 @@
 """examples/beam_string: stiff- against soft-string torque and drag, and the 3-D picture files."""
 
-import importlib.util
-from pathlib import Path
-
 import pytest
 import trimesh
 
-EXAMPLE = (Path(__file__).resolve().parents[2] / "examples" / "beam_string"
-           / "stiff_string_td.py")
-
 
 @pytest.fixture(scope="module")
-def example():
-    spec = importlib.util.spec_from_file_location("stiff_string_td_example", EXAMPLE)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+def example(load_example):
+    return load_example("beam_string/stiff_string_td.py")
 
 
 def test_example_writes_the_pictures_and_agrees_with_the_soft_string(example, tmp_path,

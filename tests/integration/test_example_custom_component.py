@@ -1,21 +1,14 @@
 """examples/custom_component: user Exudyn items on the lumped string change the response as
 the closed form predicts (rod with a spring-mass at its end)."""
 
-import importlib.util
 import math
-from pathlib import Path
 
 import pytest
 
-EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "custom_component" / "shock_sub.py"
-
 
 @pytest.fixture(scope="module")
-def example():
-    spec = importlib.util.spec_from_file_location("shock_sub_example", EXAMPLE)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+def example(load_example):
+    return load_example("custom_component/shock_sub.py")
 
 
 def test_shock_sub_frequency_matches_the_closed_form(example):
